@@ -1,0 +1,10 @@
+# The executable: command line, wiring, nothing else.
+add_executable(handover-studio
+  main.cpp
+  context.cpp
+  cmd_params.cpp
+  cmd_model.cpp
+)
+target_link_libraries(handover-studio PRIVATE hs::core hs_bench_cases CLI11::CLI11 spdlog::spdlog)
+target_compile_definitions(handover-studio PRIVATE HS_DEFAULT_ASSET_ROOT="${PROJECT_SOURCE_DIR}")
+hs_warnings(handover-studio)

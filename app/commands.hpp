@@ -1,0 +1,47 @@
+// The subcommands of `handover-studio`. main.cpp parses the command line (CLI11 lives only there)
+// and calls these; each returns an exit status: 0 done, 1 the run failed its own checks, 2 bad input.
+#pragma once
+
+#include "hs/params/params.hpp"
+#include "hs/params/registry.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hs::app {
+
+enum ExitCode : int { kOk = 0, kFailed = 1, kBadInput = 2 };
+
+/// What every subcommand shares: where the assets are and the effective parameters.
+struct Context {
+  std::filesystem::path asset_root;  ///< folder holding assets/ and config/
+  std::optional<std::filesystem::path> params_file;
+  ParamRegistry registry;
+  Params params;
+
+  /// A path from the parameters or the command line: absolute, or relative to the asset root.
+  std::filesystem::path resolve(const std::filesystem::path& p) const;
+  /// Loads `params_file` (if any) over the defaults; throws InputError.
+  void load_params();
+};
+
+// params
+int params_list(const Context& ctx, bool markdown);
+int params_show(const Context& ctx, bool yaml, bool changed_only);
+int params_check(const Context& ctx, const std::filesystem::path& file);
+int params_save(const Context& ctx, const std::filesystem::path& file);
+
+// model
+struct ModelArgs {
+  std::optional<std::filesystem::path> urdf;  ///< default: model.urdf
+};
+int model_info(const Context& ctx, const ModelArgs& args);
+int model_fk(const Context& ctx, const ModelArgs& args, const std::string& chain, const std::string& q_list,
+             bool degrees);
+
+// bench: Google Benchmark over the registered cases, with a ratio table against the references
+int bench(const Context& ctx, const std::vector<std::string>& benchmark_args);
+
+}  // namespace hs::app

@@ -1,0 +1,102 @@
+// handover-studio: one executable, subcommands. This file holds the command line (CLI11) and
+// nothing else; the work is in the cmd_*.cpp files.
+#include "commands.hpp"
+
+#include "harness.hpp"
+#include "hs/common/error.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+namespace {
+
+constexpr const char* kAbout =
+    "handover-studio: run, watch, tune and share human-robot object handovers (Floka: Meka M1 + Floka head)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace hs::app;
+  spdlog::set_pattern("%^%l%$: %v");
+  spdlog::set_level(spdlog::level::info);
+
+  CLI::App cli{kAbout, "handover-studio"};
+  cli.require_subcommand(1);
+  cli.fallthrough();
+  Context ctx;
+  ctx.asset_root = HS_DEFAULT_ASSET_ROOT;
+  std::string params_file;
+  bool verbose = false;
+  cli.add_option("--assets", ctx.asset_root, "folder holding assets/ and config/")->check(CLI::ExistingDirectory);
+  cli.add_option("--params", params_file, "YAML parameter file applied over the defaults");
+  cli.add_flag("-v,--verbose", verbose, "debug logging");
+
+  // params
+  auto* params = cli.add_subcommand("params", "parameter registry: list, show, check, save");
+  params->require_subcommand(1);
+  bool markdown = false, yaml = false, changed = false;
+  auto* p_list = params->add_subcommand("list", "every parameter: name, type, unit, range, live, default, meaning");
+  p_list->add_flag("--markdown", markdown, "as a Markdown table");
+  auto* p_show = params->add_subcommand("show", "effective values (defaults + --params FILE)");
+  p_show->add_flag("--yaml", yaml, "as YAML with comments");
+  p_show->add_flag("--changed", changed, "only values that differ from the defaults");
+  std::string check_file, save_file;
+  auto* p_check = params->add_subcommand("check", "validate a parameter file (exit 2 on problems)");
+  p_check->add_option("FILE", check_file, "YAML parameter file")->required();
+  auto* p_save = params->add_subcommand("save", "write the effective parameters as a commented YAML file");
+  p_save->add_option("FILE", save_file, "output file")->required();
+
+  // model
+  auto* model = cli.add_subcommand("model", "robot model: info, forward kinematics");
+  model->require_subcommand(1);
+  ModelArgs margs;
+  std::string urdf;
+  auto* m_info = model->add_subcommand("info", "links, joints, chains, limits, self-collision pairs");
+  m_info->add_option("URDF", urdf, "URDF file (default: model.urdf)");
+  auto* m_fk = model->add_subcommand("fk", "pose of a chain's tip for joint values");
+  m_fk->add_option("URDF", urdf, "URDF file (default: model.urdf)");
+  std::string chain = "right_arm", q_list;
+  bool degrees = false;
+  m_fk->add_option("--chain", chain, "right_arm | left_arm | head | ROOT:TIP")->capture_default_str();
+  m_fk->add_option("--q", q_list, "comma-separated joint values (rad; default all zero)");
+  m_fk->add_flag("--deg", degrees, "joint values in degrees");
+
+  // bench
+  auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
+  bench->allow_extras();
+  bench->prefix_command();
+  bench->fallthrough(false);
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return cli.exit(e);  // --help
+    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "usage: handover-studio [--assets DIR] [--params FILE] SUBCOMMAND ... (see --help)\n");
+    return kBadInput;
+  }
+  if (verbose) spdlog::set_level(spdlog::level::debug);
+
+  try {
+    if (!params_file.empty()) ctx.params_file = params_file;
+    ctx.load_params();
+    if (!urdf.empty()) margs.urdf = urdf;
+
+    if (*p_list) return params_list(ctx, markdown);
+    if (*p_show) return params_show(ctx, yaml, changed);
+    if (*p_check) return params_check(ctx, check_file);
+    if (*p_save) return params_save(ctx, save_file);
+    if (*m_info) return model_info(ctx, margs);
+    if (*m_fk) return model_fk(ctx, margs, chain, q_list, degrees);
+    if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
+  } catch (const hs::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kFailed;
+  }
+  return kBadInput;
+}

@@ -1,0 +1,32 @@
+# Every dependency is a Debian 12 package installed by scripts/setup.sh. See
+# ../shared/spec/BUILD_NOTES.md for the names that work and the pitfalls avoided here.
+
+# kdl_parser pulls in Debian's ROS 2 ament/pluginlib CMake code, which runs the first python3 on
+# PATH; a pyenv python3 lacks ament_package. Pin Debian's interpreter.
+if(EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian's python3 (ament/catkin CMake)")
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian's python3 (ament/catkin CMake)")
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(kdl_parser REQUIRED)
+find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Variable-only packages become one imported target each, their headers as SYSTEM includes.
+function(hs_imported_from_vars name includes libs)
+  add_library(${name} INTERFACE IMPORTED GLOBAL)
+  set_target_properties(${name} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${includes}"
+                                           INTERFACE_INCLUDE_DIRECTORIES "${includes}"
+                                           INTERFACE_LINK_LIBRARIES "${libs}")
+endfunction()
+hs_imported_from_vars(hs::kdl "${orocos_kdl_INCLUDE_DIRS};${kdl_parser_INCLUDE_DIRS}"
+                      "${kdl_parser_LIBRARIES};${orocos_kdl_LIBRARIES}")

@@ -1,0 +1,20 @@
+// All parameters of handover-studio: one struct per module, gathered here. Defaults come from
+// HANDOVER.md. Parameters are not state: they change only between ticks, with a revision number.
+#pragma once
+
+#include "hs/params/model.hpp"
+
+namespace hs {
+
+struct Params {
+  ModelParams model;
+  ObjectParams object;
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.group("model", s.model);
+    v.group("object", s.object);
+  }
+};
+
+}  // namespace hs

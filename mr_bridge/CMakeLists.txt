@@ -1,0 +1,1 @@
+# hs_mr: the Scene over MQTT.

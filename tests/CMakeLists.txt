@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Pure unit tests of core/, one folder per module.
+add_executable(hs_unit_tests
+  unit/common/math_test.cpp
+  unit/params/registry_test.cpp
+  unit/params/yaml_test.cpp
+  unit/model/robot_model_test.cpp
+  unit/model/chain_test.cpp
+  unit/model/collision_test.cpp
+)
+target_link_libraries(hs_unit_tests PRIVATE hs::core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hs_unit_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 HS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+hs_warnings(hs_unit_tests)
+gtest_discover_tests(hs_unit_tests DISCOVERY_TIMEOUT 60)
+
+# The executable as a user runs it: exit codes and messages.
+add_executable(hs_cli_tests integration/cli_test.cpp)
+target_link_libraries(hs_cli_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(hs_cli_tests PRIVATE HS_EXE="$<TARGET_FILE:handover-studio>"
+                                                HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                HS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(hs_cli_tests handover-studio)
+hs_warnings(hs_cli_tests)
+gtest_discover_tests(hs_cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,109 @@
+// The executable as a user runs it: exit status 0 done / 1 failed own checks / 2 bad input, and the
+// messages that tell what went wrong.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct Outcome {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& args) {
+  const std::string cmd = std::string(HS_EXE) + " " + args + " 2>&1";
+  Outcome r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+const std::string kData = HS_TEST_DATA;
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const Outcome r = run("--help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* sub : {"params", "model", "bench"}) EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
+}
+
+TEST(Cli, BadArgumentsExitTwoWithAUsageLine) {
+  for (const char* args : {"", "no-such-command", "params", "model fk --chain", "params list --bogus"}) {
+    const Outcome r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("usage: handover-studio"), std::string::npos) << args << "\n" << r.output;
+  }
+}
+
+TEST(Cli, ParamsListShowsTheRegistry) {
+  const Outcome r = run("params list");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("model.collision.padding"), std::string::npos);
+  EXPECT_NE(r.output.find("object.mass"), std::string::npos);
+}
+
+TEST(Cli, ParamsShowMarksChangedValues) {
+  const Outcome r = run("--params " + kData + "/params_good.yaml params show --changed");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("*object.mass"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("object.radius"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ParamsCheck) {
+  const Outcome good = run("params check " + kData + "/params_good.yaml");
+  EXPECT_EQ(good.status, 0) << good.output;
+  EXPECT_NE(good.output.find("ok (2 of"), std::string::npos) << good.output;
+
+  const Outcome bad = run("params check " + kData + "/params_bad.yaml");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("params_bad.yaml:2:9: object.mass out of range"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("params_bad.yaml:3:3: unknown parameter 'object.raduis'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("params_bad.yaml:6:14: model.collision.padding: expected a number"), std::string::npos)
+      << bad.output;
+  EXPECT_NE(bad.output.find("3 problems"), std::string::npos) << bad.output;
+
+  EXPECT_EQ(run("params check /nonexistent.yaml").status, 2);
+  // a bad --params file stops any command before it starts
+  const Outcome any = run("--params " + kData + "/params_bad.yaml params show");
+  EXPECT_EQ(any.status, 2);
+}
+
+TEST(Cli, ModelInfoAndFk) {
+  const Outcome info = run("model info");
+  EXPECT_EQ(info.status, 0) << info.output;
+  EXPECT_NE(info.output.find("right_arm  torso_upper -> handover_frame_right, 7 joints"), std::string::npos);
+  EXPECT_NE(info.output.find("zero pose in collision: no"), std::string::npos);
+
+  const Outcome fk = run("model fk --chain right_arm --q 0,0,0,0,0,0,0");
+  EXPECT_EQ(fk.status, 0) << fk.output;
+  EXPECT_NE(fk.output.find("position   -0.034980 -0.196400 -0.452340 m"), std::string::npos) << fk.output;
+
+  const Outcome deg = run("model fk --chain right_arm --deg --q 90,0,0,0,0,0,0");
+  EXPECT_NE(deg.output.find("position   0.686040 -0.196400 0.198720 m"), std::string::npos) << deg.output;
+
+  const Outcome custom = run("model fk --chain torso_upper:right_forearm --q 0,0,0,0");
+  EXPECT_EQ(custom.status, 0) << custom.output;
+}
+
+TEST(Cli, ModelBadInput) {
+  const Outcome count = run("model fk --chain right_arm --q 0,0,0");
+  EXPECT_EQ(count.status, 2);
+  EXPECT_NE(count.output.find("3 values given"), std::string::npos) << count.output;
+  const Outcome nan = run("model fk --q 0,0,x,0,0,0,0");
+  EXPECT_EQ(nan.status, 2);
+  EXPECT_NE(nan.output.find("'x' is not a number"), std::string::npos) << nan.output;
+  EXPECT_EQ(run("model fk --chain elbow_arm").status, 2);
+  const Outcome broken = run("model info " + kData + "/broken.urdf");
+  EXPECT_EQ(broken.status, 2);
+  EXPECT_NE(broken.output.find("broken.urdf:4: broken URDF"), std::string::npos) << broken.output;
+  EXPECT_EQ(run("model info /nonexistent.urdf").status, 2);
+}
+
+}  // namespace

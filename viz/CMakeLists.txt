@@ -1,0 +1,1 @@
+# hs_viz: OpenGL renderer of Scenes, ImGui panels, plots, PNG output.
