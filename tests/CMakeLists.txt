@@ -16,6 +16,16 @@ target_compile_definitions(hs_unit_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE
 hs_warnings(hs_unit_tests)
 gtest_discover_tests(hs_unit_tests DISCOVERY_TIMEOUT 60)
 
+# viz/ and mr_bridge/ units; GL tests are named Gl* and skip without a context.
+add_executable(hs_viz_mr_tests
+  unit/viz/image_test.cpp
+  unit/viz/offscreen_gl_test.cpp
+  unit/mr/topics_test.cpp
+)
+target_link_libraries(hs_viz_mr_tests PRIVATE hs::viz hs::mr GTest::gtest GTest::gtest_main)
+hs_warnings(hs_viz_mr_tests)
+gtest_discover_tests(hs_viz_mr_tests DISCOVERY_TIMEOUT 60)
+
 # The executable as a user runs it: exit codes and messages.
 add_executable(hs_cli_tests integration/cli_test.cpp)
 target_link_libraries(hs_cli_tests PRIVATE GTest::gtest GTest::gtest_main)

@@ -1,1 +1,13 @@
-# hs_viz: OpenGL renderer of Scenes, ImGui panels, plots, PNG output.
+# hs_viz: OpenGL 3.3 renderer of Scenes, ImGui panels, plots, PNG output. GL entry points come from
+# the current context (no libGL link), so the same code draws into GLFW windows and OSMesa buffers.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_library(hs_viz
+  src/image.cpp
+  src/offscreen_context.cpp
+)
+add_library(hs::viz ALIAS hs_viz)
+target_include_directories(hs_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hs_viz PUBLIC hs::core PRIVATE PkgConfig::OSMESA PkgConfig::STB)
+hs_warnings(hs_viz)
