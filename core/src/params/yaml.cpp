@@ -95,9 +95,8 @@ std::optional<ParamValue> convert(const ParamSpec& spec, const YAML::Node& node,
   return fail(describe(node));
 }
 
-void walk(const YAML::Node& map, const std::string& prefix, const std::string& source,
-          const ParamRegistry& registry, std::vector<std::pair<std::string, ParamValue>>& values,
-          std::vector<Diagnostic>& errors) {
+void walk(const YAML::Node& map, const std::string& prefix, const std::string& source, const SpecTable& registry,
+          std::string_view what, std::vector<Assignment>& values, std::vector<Diagnostic>& errors) {
   for (const auto& kv : map) {
     const YAML::Node& key = kv.first;
     const YAML::Node& value = kv.second;
@@ -110,19 +109,16 @@ void walk(const YAML::Node& map, const std::string& prefix, const std::string& s
       std::string error;
       if (auto v = convert(*spec, value, error)) {
         if (auto range = spec->check(*v)) errors.push_back({place_of(source, value.Mark()), *range});
-        else values.emplace_back(name, std::move(*v));
+        else values.push_back({name, std::move(*v), place_of(source, value.Mark())});
       } else {
         errors.push_back({place_of(source, value.Mark()), error});
       }
     } else if (registry.is_group(name)) {
-      if (value.IsMap()) walk(value, name + ".", source, registry, values, errors);
+      if (value.IsMap()) walk(value, name + ".", source, registry, what, values, errors);
       else if (!value.IsNull())
         errors.push_back({place_of(source, value.Mark()), "'" + name + "' is a group: expected a mapping of its parameters"});
     } else {
-      std::string msg = "unknown parameter '" + name + "'";
-      const auto near = registry.suggest(name);
-      if (!near.empty()) msg += " (did you mean " + near.front() + "?)";
-      errors.push_back({place_of(source, key.Mark()), msg});
+      errors.push_back({place_of(source, key.Mark()), registry.unknown_message(name, what)});
     }
   }
 }
@@ -160,45 +156,41 @@ std::string comment_of(const ParamSpec& spec) {
 
 }  // namespace
 
-void apply_params_yaml(std::string_view text, const std::string& source, const ParamRegistry& registry,
-                       Params& params) {
+std::vector<Assignment> parse_yaml(std::string_view text, const std::string& source, const SpecTable& schema,
+                                   std::string_view what) {
   YAML::Node root;
   try {
     root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw InputError(place_of(source, e.mark), "broken YAML: " + e.msg);
   }
-  if (root.IsNull()) return;  // an empty file changes nothing
-  if (!root.IsMap()) throw InputError(place_of(source, root.Mark()), "expected a mapping of parameter groups");
-  std::vector<std::pair<std::string, ParamValue>> values;
+  if (root.IsNull()) return {};  // an empty file changes nothing
+  if (!root.IsMap()) throw InputError(place_of(source, root.Mark()), "expected a mapping of names to values");
+  std::vector<Assignment> values;
   std::vector<Diagnostic> errors;
-  walk(root, "", source, registry, values, errors);
+  walk(root, "", source, schema, what, values, errors);
   if (!errors.empty()) throw InputError(std::move(errors));
-  Params staged = params;
-  for (const auto& [name, value] : values) registry.set(staged, name, value, {source});
-  params = std::move(staged);
+  return values;
 }
 
-Params load_params_file(const std::filesystem::path& file, const ParamRegistry& registry, const Params& base) {
+std::string read_text_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError({file.string()}, "cannot open parameter file");
+  if (!in) throw InputError({file.string()}, "cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
-  Params out = base;
-  apply_params_yaml(ss.str(), file.string(), registry, out);
-  return out;
+  return ss.str();
 }
 
-std::string params_to_yaml(const Params& params, const ParamRegistry& registry, bool comments,
-                           YamlContent content) {
-  const Params defaults;
+std::string to_yaml(const SpecTable& schema, const std::function<std::optional<ParamValue>(std::size_t)>& get,
+                    bool comments) {
   YAML::Emitter out;
   out.SetIndent(2);
   out << YAML::BeginMap;
   std::vector<std::string> open;  // the group path currently open in the emitter
-  for (const auto& spec : registry.specs()) {
-    const ParamValue value = registry.get(params, spec.name);
-    if (content == YamlContent::kChangedOnly && value == registry.get(defaults, spec.name)) continue;
+  for (std::size_t index = 0; index < schema.specs().size(); ++index) {
+    const ParamSpec& spec = schema.specs()[index];
+    const auto value = get(index);
+    if (!value) continue;
     std::vector<std::string> parts;
     std::stringstream ss(spec.name);
     for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
@@ -214,7 +206,7 @@ std::string params_to_yaml(const Params& params, const ParamRegistry& registry, 
       open.push_back(groups[i]);
     }
     out << YAML::Key << parts.back() << YAML::Value;
-    emit_value(out, value);
+    emit_value(out, *value);
     if (comments) out << YAML::Comment(comment_of(spec));
   }
   while (!open.empty()) {
