@@ -4,6 +4,8 @@ add_executable(handover-studio
   context.cpp
   cmd_params.cpp
   cmd_model.cpp
+  cmd_sim.cpp
+  progress.cpp
 )
 target_link_libraries(handover-studio PRIVATE hs::core hs_bench_cases CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(handover-studio PRIVATE HS_DEFAULT_ASSET_ROOT="${PROJECT_SOURCE_DIR}")

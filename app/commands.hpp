@@ -2,6 +2,7 @@
 // and calls these; each returns an exit status: 0 done, 1 the run failed its own checks, 2 bad input.
 #pragma once
 
+#include "hs/model/robot_model.hpp"
 #include "hs/params/params.hpp"
 #include "hs/params/registry.hpp"
 
@@ -40,6 +41,17 @@ struct ModelArgs {
 int model_info(const Context& ctx, const ModelArgs& args);
 int model_fk(const Context& ctx, const ModelArgs& args, const std::string& chain, const std::string& q_list,
              bool degrees);
+
+// sim: the world alone, headless
+struct SimArgs {
+  std::filesystem::path scenario = "config/scenarios/task01_random_give.yaml";
+  std::optional<double> duration;
+  std::optional<std::uint64_t> seed;
+};
+int sim(const Context& ctx, const SimArgs& args);
+
+/// The robot model of the parameters (warnings logged).
+RobotModel load_robot(const Context& ctx);
 
 // bench: Google Benchmark over the registered cases, with a ratio table against the references
 int bench(const Context& ctx, const std::vector<std::string>& benchmark_args);

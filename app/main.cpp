@@ -63,6 +63,17 @@ int main(int argc, char** argv) {
   m_fk->add_option("--q", q_list, "comma-separated joint values (rad; default all zero)");
   m_fk->add_flag("--deg", degrees, "joint values in degrees");
 
+  // sim
+  auto* sim_cmd = cli.add_subcommand("sim", "run the simulated world headless and print a summary");
+  SimArgs sargs;
+  std::string scenario_file = sargs.scenario.string();
+  double duration = 0;
+  std::uint64_t seed = 0;
+  sim_cmd->add_option("--scenario", scenario_file, "scenario YAML (config/scenarios/)")->capture_default_str();
+  auto* o_duration = sim_cmd->add_option("--duration", duration, "simulated seconds (default: the scenario's)")
+                         ->check(CLI::Range(0.01, 86400.0));
+  auto* o_seed = sim_cmd->add_option("--seed", seed, "random seed (default: the scenario's)");
+
   // bench
   auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
   bench->allow_extras();
@@ -90,6 +101,12 @@ int main(int argc, char** argv) {
     if (*p_save) return params_save(ctx, save_file);
     if (*m_info) return model_info(ctx, margs);
     if (*m_fk) return model_fk(ctx, margs, chain, q_list, degrees);
+    if (*sim_cmd) {
+      sargs.scenario = scenario_file;
+      if (*o_duration) sargs.duration = duration;
+      if (*o_seed) sargs.seed = seed;
+      return sim(ctx, sargs);
+    }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
   } catch (const hs::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

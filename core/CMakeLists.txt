@@ -8,6 +8,14 @@ add_library(hs_core
   src/model/mesh_loader.cpp
   src/model/chain.cpp
   src/model/collision.cpp
+  src/sim/scenario.cpp
+  src/sim/jtc.cpp
+  src/sim/sim_robot.cpp
+  src/sim/human.cpp
+  src/sim/raycast.cpp
+  src/sim/depth_camera.cpp
+  src/sim/detectors.cpp
+  src/sim/world.cpp
 )
 add_library(hs::core ALIAS hs_core)
 target_include_directories(hs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -379,6 +379,27 @@ VecX RobotModel::clamp(const VecX& q) const {
   return out;
 }
 
+std::vector<int> RobotModel::subtree_variables(int link, bool with_parent_joint) const {
+  std::vector<int> out;
+  const auto add_joint = [&](int j) {
+    const int v = joints_[static_cast<std::size_t>(j)].variable;
+    if (v >= 0) out.push_back(v);
+  };
+  if (with_parent_joint && links_[static_cast<std::size_t>(link)].parent_joint >= 0)
+    add_joint(links_[static_cast<std::size_t>(link)].parent_joint);
+  std::vector<int> stack{link};
+  while (!stack.empty()) {
+    const int l = stack.back();
+    stack.pop_back();
+    for (int j : links_[static_cast<std::size_t>(l)].child_joints) {
+      add_joint(j);
+      stack.push_back(joints_[static_cast<std::size_t>(j)].child_link);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 double RobotModel::joint_value(const VecX& q, int joint) const {
   const Joint& j = joints_[static_cast<std::size_t>(joint)];
   if (j.type == JointType::kFixed) return 0.0;

@@ -116,6 +116,8 @@ class RobotModel {
   VecX zero_state() const;
   /// Clamps into the position limits.
   VecX clamp(const VecX& q) const;
+  /// Variables of the joints below `link` (and of its parent joint when `with_parent_joint`).
+  std::vector<int> subtree_variables(int link, bool with_parent_joint) const;
   /// Value of any (also mimic) joint for a joint vector.
   double joint_value(const VecX& q, int joint) const;
 

@@ -3,17 +3,20 @@
 #pragma once
 
 #include "hs/params/model.hpp"
+#include "hs/params/sim.hpp"
 
 namespace hs {
 
 struct Params {
   ModelParams model;
   ObjectParams object;
+  SimParams sim;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v.group("model", s.model);
     v.group("object", s.object);
+    v.group("sim", s.sim);
   }
 };
 

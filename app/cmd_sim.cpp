@@ -1,0 +1,76 @@
+#include "commands.hpp"
+#include "progress.hpp"
+
+#include "hs/model/robot_model.hpp"
+#include "hs/sim/world.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+
+namespace hs::app {
+
+RobotModel load_robot(const Context& ctx) {
+  std::vector<std::string> warnings;
+  RobotModel model = RobotModel::load_file(ctx.resolve(ctx.params.model.urdf), &warnings);
+  for (const auto& w : warnings) spdlog::warn("{}", w);
+  return model;
+}
+
+int sim(const Context& ctx, const SimArgs& args) {
+  const RobotModel model = load_robot(ctx);
+  Scenario scenario = load_scenario(ctx.resolve(args.scenario));
+  if (args.duration) scenario.duration = *args.duration;
+  const std::uint64_t seed = args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed);
+  SimWorld world(model, ctx.params, scenario, seed);
+
+  std::printf("scenario   %s (task %d): %s\n", scenario.name.c_str(), scenario.task, scenario.description.c_str());
+  const HumanTruth& h = world.human().truth();
+  std::printf("person     %s, %s hand, %s, transfer '%s'%s, seed %llu\n",
+              std::string(kPersonaNames[static_cast<int>(h.persona)]).c_str(), std::string(to_string(h.hand)).c_str(),
+              world.human().is_giver() ? "gives" : "takes",
+              std::string(kTransferStyleNames[static_cast<int>(h.style)]).c_str(),
+              h.tests_robot ? " (tests the robot)" : "", static_cast<unsigned long long>(seed));
+
+  long joints = 0, wrenches = 0, clouds = 0, skeletons = 0, faces = 0, people = 0;
+  double points = 0;
+  const double step = 0.01;  // the stack's tick
+  Progress progress("sim", scenario.duration);
+  const auto start = std::chrono::steady_clock::now();
+  while (!world.finished()) {
+    const SensorBatch b = world.advance(world.now() + step);
+    joints += static_cast<long>(b.joints.size());
+    wrenches += static_cast<long>(b.wrenches.size());
+    skeletons += static_cast<long>(b.skeletons.size());
+    faces += static_cast<long>(b.faces.size());
+    people += static_cast<long>(b.people.size());
+    for (const auto& c : b.clouds) {
+      ++clouds;
+      for (const auto& p : c->points) points += std::isfinite(p.z()) ? 1 : 0;
+    }
+    progress.update(world.now());
+  }
+  progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::printf("\nTIMELINE\n");
+  for (const auto& e : world.events()) std::printf("  %7.3f s  %s\n", e.t, e.what.c_str());
+  std::printf("\nPERSON     stopped at %.2f m (t %.2f s); reach %.2f..%.2f s, planned OTP (%.3f, %.3f, %.3f) m\n",
+              h.stop_distance, h.stop_time, h.reach_start, h.reach_end, h.planned_otp.x(), h.planned_otp.y(),
+              h.planned_otp.z());
+  std::printf("OBJECT     %s at (%.3f, %.3f, %.3f) m%s\n",
+              std::string(kObjectHolderNames[static_cast<int>(world.object().holder)]).c_str(),
+              world.object().pose.translation().x(), world.object().pose.translation().y(),
+              world.object().pose.translation().z(), world.drop_time() ? "  DROPPED" : "");
+  std::printf("SENSORS    %ld joint states, %ld wrenches, %ld clouds (%.0f valid points each), %ld skeletons, "
+              "%ld faces, %ld person tracks\n",
+              joints, wrenches, clouds, clouds ? points / clouds : 0.0, skeletons, faces, people);
+  const SimStats& s = world.stats();
+  std::printf("SPEED      %.1f s simulated in %.2f s wall: %.1fx real time; %.2f ms per %dx%d camera frame\n",
+              world.now(), wall, world.now() / wall, s.camera_frames ? s.camera_ms / s.camera_frames : 0.0,
+              ctx.params.sim.camera.width, ctx.params.sim.camera.height);
+  return kOk;
+}
+
+}  // namespace hs::app
