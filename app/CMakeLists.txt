@@ -7,6 +7,6 @@ add_executable(handover-studio
   cmd_sim.cpp
   progress.cpp
 )
-target_link_libraries(handover-studio PRIVATE hs::core hs_bench_cases CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(handover-studio PRIVATE hs::core hs::viz hs_bench_cases CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(handover-studio PRIVATE HS_DEFAULT_ASSET_ROOT="${PROJECT_SOURCE_DIR}")
 hs_warnings(handover-studio)

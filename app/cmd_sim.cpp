@@ -3,6 +3,7 @@
 
 #include "hs/model/robot_model.hpp"
 #include "hs/sim/world.hpp"
+#include "hs/viz/image.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -17,6 +18,28 @@ RobotModel load_robot(const Context& ctx) {
   for (const auto& w : warnings) spdlog::warn("{}", w);
   return model;
 }
+
+namespace {
+
+// The last depth frame, false-coloured by what each pixel shows and shaded by depth.
+void write_depth_png(const SimWorld& world, const std::filesystem::path& file) {
+  const DepthFrameTruth& f = world.last_frame_labels();
+  const int w = world.camera().width(), h = world.camera().height();
+  static const std::uint8_t kColours[][3] = {{0, 0, 0},      {90, 90, 96},  {214, 168, 140}, {196, 110, 80},
+                                             {40, 220, 60},  {40, 90, 240}, {170, 180, 220}, {250, 220, 40}};
+  viz::Image img(w, h, 0x000000ffu);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u);
+      if (f.labels.empty() || !std::isfinite(f.true_depth[i])) continue;
+      const double shade = std::clamp(1.15 - f.true_depth[i] / 4.5, 0.25, 1.0);
+      const auto* c = kColours[static_cast<int>(f.labels[i])];
+      for (int k = 0; k < 3; ++k) img.pixel(u, v)[k] = static_cast<std::uint8_t>(c[k] * shade);
+    }
+  viz::write_png(file, img);
+}
+
+}  // namespace
 
 int sim(const Context& ctx, const SimArgs& args) {
   const RobotModel model = load_robot(ctx);
@@ -66,6 +89,10 @@ int sim(const Context& ctx, const SimArgs& args) {
   std::printf("SENSORS    %ld joint states, %ld wrenches, %ld clouds (%.0f valid points each), %ld skeletons, "
               "%ld faces, %ld person tracks\n",
               joints, wrenches, clouds, clouds ? points / clouds : 0.0, skeletons, faces, people);
+  if (!args.depth_png.empty()) {
+    write_depth_png(world, args.depth_png);
+    std::printf("DEPTH      last camera frame written to %s\n", args.depth_png.c_str());
+  }
   const SimStats& s = world.stats();
   std::printf("SPEED      %.1f s simulated in %.2f s wall: %.1fx real time; %.2f ms per %dx%d camera frame\n",
               world.now(), wall, world.now() / wall, s.camera_frames ? s.camera_ms / s.camera_frames : 0.0,

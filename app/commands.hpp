@@ -47,6 +47,7 @@ struct SimArgs {
   std::filesystem::path scenario = "config/scenarios/task01_random_give.yaml";
   std::optional<double> duration;
   std::optional<std::uint64_t> seed;
+  std::filesystem::path depth_png;  ///< write the last depth frame here (false colour)
 };
 int sim(const Context& ctx, const SimArgs& args);
 

@@ -73,6 +73,8 @@ int main(int argc, char** argv) {
   auto* o_duration = sim_cmd->add_option("--duration", duration, "simulated seconds (default: the scenario's)")
                          ->check(CLI::Range(0.01, 86400.0));
   auto* o_seed = sim_cmd->add_option("--seed", seed, "random seed (default: the scenario's)");
+  std::string depth_png;
+  sim_cmd->add_option("--depth-png", depth_png, "write the last depth camera frame as a false-colour PNG");
 
   // bench
   auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
       sargs.scenario = scenario_file;
       if (*o_duration) sargs.duration = duration;
       if (*o_seed) sargs.seed = seed;
+      sargs.depth_png = depth_png;
       return sim(ctx, sargs);
     }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());

@@ -20,3 +20,104 @@ object:
   length: 0.18  # object length [m] range 0.02..0.6
   radius: 0.025  # object radius [m] range 0.005..0.15
   mass: 0.2  # object mass [kg] range 0..3
+sim:
+  robot:
+    rate: 1000  # physics and F/T sampling rate [Hz] range 200..5000
+    joint_state_rate: 100  # rate of joint states sent to the stack [Hz] range 10..1000
+    lift_height: 0.3  # z-lift position at the start [m] range 0..0.45
+    stiffness: 1  # arm joint stiffness at the start (0 = fully compliant) range 0..1 (live)
+    omega_stiff: 28  # series-elastic tracking bandwidth at stiffness 1 [rad/s] range 1..200
+    omega_soft: 6  # series-elastic tracking bandwidth at stiffness 0 [rad/s] range 0.5..200
+    damping_ratio: 0.45  # joint tracking damping ratio (below 1: ringing after stops) range 0.05..3 (live)
+    max_acceleration: 8  # joint acceleration limit of arms and torso [rad/s^2] range 0.5..100
+    hand_close_time: 2.4  # hand fully open to closed at full finger stiffness [s] range 0.2..10
+    hand_close_time_soft: 3  # hand fully open to closed at reduced finger stiffness [s] range 0.2..10
+    grasp_radius: 0.04  # object centre this close to the handover frame can be grasped [m] range 0.005..0.2
+    grasp_angle: 0.7  # max angle between object axis and handover frame z for a grasp [rad] range 0.05..3.1416
+  ft:
+    hand_mass: 0.55  # mass below the F/T sensor (without object) [kg] range 0..5
+    hand_com: [0, 0, 0.07]  # its centre of mass in the sensor frame [m] range -0.3..0.3
+    force_noise: 0.05  # force noise, 1 sigma per axis [N] range 0..5 (live)
+    torque_noise: 0.003  # torque noise, 1 sigma per axis [Nm] range 0..1 (live)
+    bias_force: 0.3  # largest initial force bias per axis [N] range 0..20
+    bias_torque: 0.02  # largest initial torque bias per axis [Nm] range 0..2
+    drift_force: 0.02  # force bias random walk [N/sqrt(s)] range 0..2
+    drift_torque: 0.001  # torque bias random walk [Nm/sqrt(s)] range 0..0.2
+  camera:
+    width: 424  # depth image width (424 or 848) [px] range 16..1920
+    height: 240  # depth image height (240 or 480) [px] range 16..1080
+    rate: 30  # frame rate [Hz] range 1..90
+    fov_h: 1.5882496193148399  # horizontal field of view [rad] range 0.2..2.8
+    fov_v: 1.1344640137963142  # vertical field of view [rad] range 0.2..2.8
+    min_range: 0.2  # closest measurable depth [m] range 0.01..2
+    max_range: 4  # farthest measurable depth [m] range 0.5..20
+    noise_k: 0.0025  # depth noise: sigma = k * z^2 [1/m] range 0..0.1 (live)
+    dropout: 0.005  # share of pixels lost at random range 0..1 (live)
+    edge_dropout: 0.35  # chance to lose a pixel at a depth edge range 0..1 (live)
+    edge_jump: 0.04  # depth step that makes an edge [m] range 0.001..1
+    latency: 0.02  # capture to delivery [s] range 0..1
+  detectors:
+    skeleton_rate: 18  # skeleton and face detection rate [Hz] range 1..60
+    latency_min: 0.3  # shortest detector latency [s] range 0..2
+    latency_max: 0.4  # longest detector latency [s] range 0..2
+    keypoint_noise: 0.015  # 3D keypoint noise (1 sigma) [m] range 0..0.5
+    pixel_noise: 2.5  # 2D keypoint noise (1 sigma) [px] range 0..50
+    max_distance: 4.5  # farthest detectable person [m] range 0.5..20
+    lidar_rate: 10  # laser person tracker rate [Hz] range 1..100
+    lidar_noise: 0.03  # laser person position noise [m] range 0..1
+    lidar_range: 8  # laser person tracker range [m] range 1..50
+  human:
+    height_mean: 1.72  # body height mean [m] range 1.2..2.2
+    height_sd: 0.08  # body height spread [m] range 0..0.3
+    walk_speed: 1.1  # mean approach speed [m/s] range 0.2..2.5
+    walk_speed_sd: 0.15  # approach speed spread [m/s] range 0..1
+    stop_distance_mean: 1.16  # interpersonal distance where walking stops [m] range 0.5..3
+    stop_distance_sd: 0.19  # its spread [m] range 0..1
+    reach_distance_mean: 2.16  # distance where arm motion starts while walking [m] range 0.5..5
+    reach_distance_sd: 0.42  # its spread [m] range 0..2
+    reach_while_walking: 0.25  # share of givers starting the reach while walking range 0..1
+    reach_duration_mean: 1.24  # reach duration mean [s] range 0.3..4
+    reach_duration_sd: 0.28  # reach duration spread [s] range 0..2
+    reach_skew: 0.04  # speed peak this share before half the reach range -0.2..0.2
+    reach_curvature: 0.03  # sideways bow of the hand path [m] range 0..0.2
+    otp_distance_mean: 0.65  # OTP in front of the giver [m] range 0.2..1.2
+    otp_distance_sd: 0.08  # its spread [m] range 0..0.5
+    otp_lateral: 0.1  # OTP offset to the giver's hand side [m] range -0.5..0.5
+    otp_lateral_sd: 0.04  # its spread [m] range 0..0.3
+    otp_height: 0.58  # OTP height as share of body height range 0.3..0.9
+    otp_height_sd: 0.03  # its spread range 0..0.2
+    initiative_delay: 0.43  # reaction time when the human has the initiative [s] range 0..3
+    initiative_delay_sd: 0.15  # its spread [s] range 0..2
+    load_transfer_time: 0.5  # first contact to full load [s] range 0.05..3
+    release_delay: 0.25  # giver lets go this long after the other holds [s] range 0..3
+    grasp_time: 0.25  # human hand closing on the object [s] range 0.05..2
+    gentle_pull: 0.6  # unprompted pull force [N] range 0..5
+    strong_force_min: 1.5  # deliberate push/pull, lowest [N] range 0..20
+    strong_force_max: 4  # deliberate push/pull, highest [N] range 0..30
+    sway: 0.003  # hand sway while holding still [m] range 0..0.05
+    patience: 20  # a person gives up after waiting this long [s] range 1..600
+    retract_duration: 0.9  # hand retraction time [s] range 0.2..5
+    mix_naive: 0.5  # weight of naive persons in a mix range 0..1
+    mix_semi: 0.3  # weight of semi-experienced persons in a mix range 0..1
+    mix_expert: 0.2  # weight of experts in a mix range 0..1
+    naive:
+      reaction_mean: 0.36  # reaction time mean [s] range -3..5
+      reaction_sd: 1.09  # reaction time spread [s] range 0..5
+      early_share: 0.05  # share taking the in-motion shortcut in a free transfer range 0..1
+      test_share: 0  # share pulling the object away as the hand closes range 0..1
+      no_force_share: 0.35  # share applying no force in a free transfer range 0..1
+      delay_share: 0.05  # share introducing extra delays range 0..1
+    semi:
+      reaction_mean: -0.3  # reaction time mean [s] range -3..5
+      reaction_sd: 1.38  # reaction time spread [s] range 0..5
+      early_share: 0.3  # share taking the in-motion shortcut in a free transfer range 0..1
+      test_share: 0.05  # share pulling the object away as the hand closes range 0..1
+      no_force_share: 0.2  # share applying no force in a free transfer range 0..1
+      delay_share: 0.1  # share introducing extra delays range 0..1
+    expert:
+      reaction_mean: 0.76  # reaction time mean [s] range -3..5
+      reaction_sd: 1.86  # reaction time spread [s] range 0..5
+      early_share: 0.6  # share taking the in-motion shortcut in a free transfer range 0..1
+      test_share: 0.25  # share pulling the object away as the hand closes range 0..1
+      no_force_share: 0.1  # share applying no force in a free transfer range 0..1
+      delay_share: 0.3  # share introducing extra delays range 0..1

@@ -16,6 +16,19 @@ target_compile_definitions(hs_unit_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE
 hs_warnings(hs_unit_tests)
 gtest_discover_tests(hs_unit_tests DISCOVERY_TIMEOUT 60)
 
+# The simulator: slower tests of whole simulated stretches.
+add_executable(hs_sim_tests
+  unit/sim/jtc_test.cpp
+  unit/sim/sim_robot_test.cpp
+  unit/sim/world_test.cpp
+  unit/sim/human_test.cpp
+  unit/sim/scenario_test.cpp
+)
+target_link_libraries(hs_sim_tests PRIVATE hs::core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hs_sim_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hs_warnings(hs_sim_tests)
+gtest_discover_tests(hs_sim_tests DISCOVERY_TIMEOUT 60)
+
 # viz/ and mr_bridge/ units; GL tests are named Gl* and skip without a context.
 add_executable(hs_viz_mr_tests
   unit/viz/image_test.cpp

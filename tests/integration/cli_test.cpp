@@ -31,7 +31,7 @@ const std::string kData = HS_TEST_DATA;
 TEST(Cli, HelpListsTheSubcommands) {
   const Outcome r = run("--help");
   EXPECT_EQ(r.status, 0);
-  for (const char* sub : {"params", "model", "bench"}) EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
+  for (const char* sub : {"params", "model", "sim", "bench"}) EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
 }
 
 TEST(Cli, BadArgumentsExitTwoWithAUsageLine) {
@@ -47,6 +47,19 @@ TEST(Cli, ParamsListShowsTheRegistry) {
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.output.find("model.collision.padding"), std::string::npos);
   EXPECT_NE(r.output.find("object.mass"), std::string::npos);
+}
+
+TEST(Cli, ParametersPageIsCurrent) {
+  const Outcome r = run("params list --markdown");
+  ASSERT_EQ(r.status, 0);
+  std::FILE* f = std::fopen(HS_SOURCE_DIR "/docs/parameters.md", "r");
+  ASSERT_NE(f, nullptr);
+  std::string page;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), f)) page += buf.data();
+  std::fclose(f);
+  EXPECT_NE(page.find(r.output), std::string::npos)
+      << "docs/parameters.md is stale: regenerate it with `handover-studio params list --markdown`";
 }
 
 TEST(Cli, ParamsShowMarksChangedValues) {
@@ -104,6 +117,25 @@ TEST(Cli, ModelBadInput) {
   EXPECT_EQ(broken.status, 2);
   EXPECT_NE(broken.output.find("broken.urdf:4: broken URDF"), std::string::npos) << broken.output;
   EXPECT_EQ(run("model info /nonexistent.urdf").status, 2);
+}
+
+TEST(Cli, SimRunsAScenarioHeadless) {
+  const Outcome r = run("sim --scenario config/scenarios/task02_random_take.yaml --duration 3 --seed 5");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("scenario   random_take (task 2)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("x real time"), std::string::npos) << r.output;
+  const Outcome again = run("sim --scenario config/scenarios/task02_random_take.yaml --duration 3 --seed 5");
+  // everything but the wall-clock line is the same run
+  EXPECT_EQ(r.output.substr(0, r.output.find("SPEED")), again.output.substr(0, again.output.find("SPEED")));
+}
+
+TEST(Cli, SimBadInput) {
+  const Outcome bad = run("sim --scenario " + kData + "/bad_scenario.yaml");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("bad_scenario.yaml:3:8: giver: expected one of: human robot, got 'nobody'"), std::string::npos)
+      << bad.output;
+  EXPECT_EQ(run("sim --scenario /nonexistent.yaml").status, 2);
+  EXPECT_EQ(run("sim --duration -3").status, 2);
 }
 
 }  // namespace

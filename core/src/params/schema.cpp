@@ -88,7 +88,10 @@ std::string ParamSpec::expected_form() const {
 }
 
 std::optional<std::string> ParamSpec::check(const ParamValue& value) const {
-  const auto wrong = [&] { return "expected " + expected_form() + ", got '" + format_value(value) + "'"; };
+  const auto wrong = [&] { return name + ": expected " + expected_form() + ", got '" + format_value(value) + "'"; };
+  const auto out_of_range = [&] {
+    return name + " out of range: expected " + expected_form() + ", got '" + format_value(value) + "'";
+  };
   const auto in_range = [&](double x) { return std::isfinite(x) && x >= min && x <= max; };
   switch (type) {
     case ParamType::kBool:
@@ -96,20 +99,20 @@ std::optional<std::string> ParamSpec::check(const ParamValue& value) const {
       return std::nullopt;
     case ParamType::kInt:
       if (!std::holds_alternative<std::int64_t>(value)) return wrong();
-      if (!in_range(static_cast<double>(std::get<std::int64_t>(value)))) return name + " out of range: " + wrong();
+      if (!in_range(static_cast<double>(std::get<std::int64_t>(value)))) return out_of_range();
       return std::nullopt;
     case ParamType::kDouble: {
       double x = 0;
       if (std::holds_alternative<double>(value)) x = std::get<double>(value);
       else if (std::holds_alternative<std::int64_t>(value)) x = static_cast<double>(std::get<std::int64_t>(value));
       else return wrong();
-      if (!in_range(x)) return name + " out of range: " + wrong();
+      if (!in_range(x)) return out_of_range();
       return std::nullopt;
     }
     case ParamType::kVec3:
       if (!std::holds_alternative<Vec3>(value)) return wrong();
       for (int i = 0; i < 3; ++i)
-        if (!in_range(std::get<Vec3>(value)[i])) return name + " out of range: " + wrong();
+        if (!in_range(std::get<Vec3>(value)[i])) return out_of_range();
       return std::nullopt;
     case ParamType::kString:
       if (!std::holds_alternative<std::string>(value)) return wrong();

@@ -79,7 +79,10 @@ SimHuman::SimHuman(const SimHumanParams& params, const Scenario& scenario, doubl
   TransferStyle style = scenario.transfer;
   double force = 0.0;
   if (style == TransferStyle::kRandom) {
-    if (rng_.chance(persona.no_force_share)) {
+    if (rng_.chance(persona.early_share)) {
+      style = TransferStyle::kEarly;  // takes the in-motion shortcut
+      force = giver_ ? rng_.uniform(0.3, p_.gentle_pull) : rng_.uniform(p_.strong_force_min, p_.strong_force_max);
+    } else if (rng_.chance(persona.no_force_share)) {
       style = TransferStyle::kHold;
     } else if (giver_) {
       style = TransferStyle::kPush;
@@ -103,7 +106,7 @@ SimHuman::SimHuman(const SimHumanParams& params, const Scenario& scenario, doubl
 
   reaction_ = rng_.clamped_normal(persona.reaction_mean, persona.reaction_sd, -1.5, 6.0);
   if (style == TransferStyle::kEarly) reaction_ = -rng_.uniform(0.4, 1.2);
-  else if (rng_.chance(persona.early_share)) reaction_ = std::min(reaction_, -rng_.uniform(0.2, 0.8));
+  truth_.reaction = reaction_;
   extra_delay_ = rng_.chance(persona.delay_share) ? rng_.uniform(0.5, 2.5) : 0.0;
   if (style == TransferStyle::kEarly) extra_delay_ = 0.0;
 
@@ -448,7 +451,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
   update_body(t, dt);
 }
 
-void SimHuman::update_body(Seconds t, double) {
+void SimHuman::update_body(Seconds t, double dt) {
   HumanBody& b = body_;
   const double h = b.height;
   const Vec3 f = b.forward(), l = b.left(), z = Vec3::UnitZ();
@@ -457,15 +460,29 @@ void SimHuman::update_body(Seconds t, double) {
   if (to_robot.norm() > 0.2) b.yaw = std::atan2(to_robot.y(), to_robot.x());
   const bool reaching = truth_.phase == HumanPhase::kReach || truth_.phase == HumanPhase::kTransfer ||
                         truth_.phase == HumanPhase::kReoffer;
-  const double lean = reaching ? 0.03 : 0.0;
-  b.pelvis = b.root + z * 0.53 * h;
-  b.chest = b.root + z * 0.72 * h + f * lean;
-  b.neck = b.root + z * 0.86 * h + f * lean * 1.3;
-  b.head = b.root + z * 0.93 * h + f * lean * 1.5;
+  // lean forward (from the hips) as far as the hand needs to reach its target
+  {
+    const std::size_t a = static_cast<std::size_t>(truth_.hand);
+    const double sign = a == 0 ? -1.0 : 1.0;
+    const Vec3 upright = b.root + z * 0.818 * h + l * sign * shoulder_half_;
+    const double reach = 0.93 * (upper_arm_ + forearm_ + hand_len_);
+    // while reaching, the body leans already for where the hand is going
+    const Vec3 goal = reaching ? reach_to_ : palm_;
+    const double ahead = (goal - upright).dot(f);
+    const double need = ahead > 0 ? (goal - upright).norm() - reach : 0.0;
+    const double target = std::clamp(need * 1.15, 0.0, 0.35);
+    lean_ += (target - lean_) * std::min(1.0, dt / 0.25);
+  }
+  const double lean = lean_;
+  const double drop = lean * lean / (0.6 * h);  // the shoulders sink a little as the body tips
+  b.pelvis = b.root + z * 0.53 * h - f * 0.15 * lean;
+  b.chest = b.root + z * (0.72 * h - 0.6 * drop) + f * 0.6 * lean;
+  b.neck = b.root + z * (0.86 * h - drop) + f * 1.05 * lean;
+  b.head = b.root + z * (0.93 * h - 1.1 * drop) + f * 1.2 * lean;
   b.face = b.head + f * 0.085 + z * 0.01;
   for (int s = 0; s < 2; ++s) {
     const double sign = s == 0 ? -1.0 : 1.0;
-    b.shoulder[static_cast<std::size_t>(s)] = b.root + z * 0.818 * h + l * sign * shoulder_half_ + f * lean;
+    b.shoulder[static_cast<std::size_t>(s)] = b.root + z * (0.818 * h - drop) + l * sign * shoulder_half_ + f * lean;
     b.hip[static_cast<std::size_t>(s)] = b.pelvis + l * sign * 0.055 * h;
   }
   // legs: a simple gait while walking
@@ -507,7 +524,7 @@ void SimHuman::set_arm(int side, const Vec3& palm_target, const Vec3& palm_norma
   const Vec3 hint = -Vec3::UnitZ() + 0.4 * sign * b.left() - 0.2 * b.forward();
   b.elbow[k] = elbow_of(s, wrist, upper_arm_, forearm_, hint);
   b.wrist[k] = wrist;
-  const Vec3 x = unit_or(wrist - b.elbow[k], dir);
+  const Vec3 x = dir;  // the wrist bends so that the hand points from the shoulder to the target
   b.palm[k] = wrist + x * hand_len_;
   const Vec3 y = unit_or(palm_normal - palm_normal.dot(x) * x, unit_or(x.cross(Vec3::UnitZ()), Vec3::UnitY()));
   b.hand_frame[k].col(0) = x;

@@ -124,16 +124,21 @@ void SimRobot::set_arm_stiffness(double stiffness) { stiffness_ = std::clamp(sti
 
 void SimRobot::emergency_stop(Seconds now) {
   estop_ = true;
+  (void)now;
+  for (int s = 0; s < 2; ++s) hands_[s].target = q_[hand_var_[s]];  // keep the grasp as it is
+}
+
+void SimRobot::release_stop() {
+  if (!estop_) return;
+  estop_ = false;
+  // the controllers continue from where the joints were stopped
   for (auto& [name, jtc] : jtc_) {
     const auto& vars = groups_.at(name);
     VecX here(static_cast<Eigen::Index>(vars.size()));
     for (std::size_t i = 0; i < vars.size(); ++i) here[static_cast<Eigen::Index>(i)] = q_[vars[i]];
-    jtc.hold(now, here);
+    jtc.hold(0.0, here);
   }
-  for (int s = 0; s < 2; ++s) hands_[s].target = q_[hand_var_[s]];  // keep the grasp as it is
 }
-
-void SimRobot::release_stop() { estop_ = false; }
 
 void SimRobot::step(Seconds t, double dt, const std::optional<double> hand_limit[2]) {
   // desired state per controller
@@ -152,6 +157,15 @@ void SimRobot::step(Seconds t, double dt, const std::optional<double> hand_limit
   for (int i = 0; i < q_.size(); ++i) {
     const std::string& group = group_of_[static_cast<std::size_t>(i)];
     if (group.empty()) continue;  // hands below
+    if (estop_) {
+      // brake at the acceleration limit, then hold
+      const double amax = group == "head" ? 10.0 * params_.max_acceleration : params_.max_acceleration;
+      const double speed = std::max(0.0, std::abs(qd_[i]) - amax * dt);
+      qd_[i] = std::copysign(speed, qd_[i]);
+      q_[i] = std::clamp(q_[i] + qd_[i] * dt, lower_[i], upper_[i]);
+      q_des_[i] = q_[i];
+      continue;
+    }
     // head servos are stiff and well damped; the series-elastic arms and torso lag and ring
     const bool head = group == "head";
     const double omega = head ? 45.0 : (group == "lift" ? 10.0 : omega_arm);

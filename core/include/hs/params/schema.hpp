@@ -169,7 +169,7 @@ class BasicRegistry : public SpecTable {
     const auto i = index_of(name);
     if (!i) throw InputError(place, unknown_message(name));
     const ParamSpec& spec = specs()[*i];
-    if (auto err = spec.check(value)) throw InputError(place, spec.name + ": " + *err);
+    if (auto err = spec.check(value)) throw InputError(place, *err);
     visit_index(root, *i, [&](auto& field, const FieldInfo& info) { detail::from_value(field, value, info); });
   }
 

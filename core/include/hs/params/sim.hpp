@@ -132,7 +132,7 @@ struct SimDetectorParams {
 struct PersonaParams {
   double reaction_mean = 0.36;  // [s]
   double reaction_sd = 1.09;    // [s]
-  double early_share = 0.1;     // [1] reaches in before the robot's arm stops
+  double early_share = 0.1;     // [1] takes the in-motion shortcut in a free ("random") transfer
   double test_share = 0.0;      // [1] pulls the object away as the robot's hand closes
   double no_force_share = 0.3;  // [1] applies no force at all in a free ("random") transfer
   double delay_share = 0.0;     // [1] introduces an extra delay before acting
@@ -141,7 +141,7 @@ struct PersonaParams {
   static void fields(S& s, V& v) {
     v(s.reaction_mean, {.name = "reaction_mean", .unit = "s", .min = -3, .max = 5, .doc = "reaction time mean"});
     v(s.reaction_sd, {.name = "reaction_sd", .unit = "s", .min = 0, .max = 5, .doc = "reaction time spread"});
-    v(s.early_share, {.name = "early_share", .unit = "1", .min = 0, .max = 1, .doc = "share reaching before the arm stops"});
+    v(s.early_share, {.name = "early_share", .unit = "1", .min = 0, .max = 1, .doc = "share taking the in-motion shortcut in a free transfer"});
     v(s.test_share, {.name = "test_share", .unit = "1", .min = 0, .max = 1,
                      .doc = "share pulling the object away as the hand closes"});
     v(s.no_force_share, {.name = "no_force_share", .unit = "1", .min = 0, .max = 1,

@@ -70,6 +70,7 @@ struct HumanTruth {
   double reach_duration = 0.0;
   double stop_distance = 0.0;
   double force = 0.0;  ///< push/pull magnitude the person applies at the transfer [N]
+  double reaction = 0.0;  ///< reaction time to the robot's offer (Table 5.2), when the robot leads
   int reoffers = 0;
 };
 
@@ -139,6 +140,7 @@ class SimHuman {
   Vec3 palm_ = Vec3::Zero();      // current palm target of the active hand
   Vec3 palm_vel_ = Vec3::Zero();
   Vec3 force_ = Vec3::Zero();
+  double lean_ = 0.0;             // forward lean of the shoulders [m]
   double support_ = 0.0;          // share of the object's weight the person carries
   double pp_force_ = 0.0;         // push (+) / pull (-) magnitude now
   Vec3 object_offset_ = Vec3::Zero();  // object centre relative to the palm while gripping (world axes)

@@ -1,0 +1,3 @@
+task: 1
+name: broken
+giver: nobody

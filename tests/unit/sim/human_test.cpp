@@ -1,0 +1,144 @@
+#include "sim_fixture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+namespace hs {
+namespace {
+
+// A person in front of a still robot, holding the object; records the palm while reaching.
+struct Reach {
+  HumanTruth truth;
+  std::vector<double> t, speed;
+  Vec3 end_palm;
+};
+
+Reach simulate_reach(std::uint64_t seed, const Scenario& s) {
+  SimHuman h(Params{}.sim.human, s, 0.2, Rng(seed));
+  HumanView view;
+  view.robot_torso = Vec3(0.438, 0, 0);
+  view.robot_face = Vec3(0.53, 0, 1.56);
+  for (auto& rh : view.robot_hands) rh.handover = make_pose(Vec3(0.4, -0.2, 0.6));
+  const double dt = 0.002;
+  Reach r;
+  Vec3 last = Vec3::Zero();
+  for (double t = dt; t < 12.0; t += dt) {
+    view.object = h.object_in_hand();
+    h.step(t, dt, view);
+    const Vec3 palm = h.body().palm[static_cast<int>(h.hand())];
+    if (h.truth().reach_start >= 0 && (h.truth().reach_end < 0 || t <= h.truth().reach_end + dt)) {
+      r.t.push_back(t);
+      r.speed.push_back((palm - last).norm() / dt);
+    }
+    last = palm;
+    if (h.truth().reach_end >= 0 && t > h.truth().reach_end + 0.1) {
+      r.end_palm = palm;
+      break;
+    }
+  }
+  r.truth = h.truth();
+  return r;
+}
+
+TEST(SimHuman, ReachDurationsFollowTheHumanFigures) {
+  Scenario s = test::task(3);  // the person gives and holds it out
+  s.persona = PersonaChoice::kNaive;
+  std::vector<double> durations, peaks;
+  for (std::uint64_t seed = 1; seed <= 1000; ++seed) {
+    const Reach r = simulate_reach(seed, s);
+    ASSERT_GE(r.truth.reach_end, 0) << seed << " phase " << static_cast<int>(r.truth.phase) << " stop "
+                                    << r.truth.stop_time << " start " << r.truth.reach_start;
+    durations.push_back(r.truth.reach_end - r.truth.reach_start);
+    if (r.speed.size() > 20 && r.truth.stop_time < r.truth.reach_start) {
+      const auto peak = std::max_element(r.speed.begin() + 2, r.speed.end()) - r.speed.begin();
+      peaks.push_back((r.t[static_cast<std::size_t>(peak)] - r.truth.reach_start) / durations.back());
+    }
+  }
+  const double mean = std::accumulate(durations.begin(), durations.end(), 0.0) / durations.size();
+  double var = 0;
+  for (double d : durations) var += (d - mean) * (d - mean);
+  const double sd = std::sqrt(var / durations.size());
+  EXPECT_NEAR(mean, 1.24, 0.03);
+  EXPECT_NEAR(sd, 0.28, 0.03);
+  // bell-shaped speed, its peak just before half the reach
+  ASSERT_GT(peaks.size(), 500u);
+  std::sort(peaks.begin(), peaks.end());
+  const double median_peak = peaks[peaks.size() / 2];
+  EXPECT_GT(median_peak, 0.40);
+  EXPECT_LT(median_peak, 0.50);
+}
+
+TEST(SimHuman, SpeedProfileIsBellShaped) {
+  Scenario s = test::task(3);
+  const Reach r = simulate_reach(42, s);
+  ASSERT_GT(r.speed.size(), 100u);
+  const double peak = *std::max_element(r.speed.begin(), r.speed.end());
+  const std::size_t n = r.speed.size();
+  EXPECT_LT(r.speed[n / 20], 0.25 * peak);
+  EXPECT_LT(r.speed[n - 1 - n / 20], 0.25 * peak);
+  EXPECT_GT(r.speed[n / 2], 0.85 * peak);
+}
+
+TEST(SimHuman, ApproachStopsAtTheInterpersonalDistanceAndReachesTheOtp) {
+  Scenario s = test::task(1);
+  std::vector<double> stops;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    const Reach r = simulate_reach(seed, s);
+    stops.push_back(r.truth.stop_distance);
+    EXPECT_LT((r.end_palm - r.truth.planned_otp).norm(), 0.02)
+        << seed << " end " << r.end_palm.transpose() << " planned " << r.truth.planned_otp.transpose() << " stop "
+        << r.truth.stop_time << " reach " << r.truth.reach_start << ".." << r.truth.reach_end << " style "
+        << static_cast<int>(r.truth.style);
+    // OTP in front of the giver, towards the receiver, at about elbow height
+    const double otp_from_robot = (Vec3(r.truth.planned_otp.x(), r.truth.planned_otp.y(), 0) - Vec3(0.438, 0, 0)).norm();
+    EXPECT_LT(otp_from_robot, r.truth.stop_distance) << seed;
+    EXPECT_GT(r.truth.planned_otp.z(), 0.75);
+    EXPECT_LT(r.truth.planned_otp.z(), 1.3);
+  }
+  const double mean = std::accumulate(stops.begin(), stops.end(), 0.0) / stops.size();
+  EXPECT_NEAR(mean, 1.16, 0.03);
+}
+
+TEST(SimHuman, PersonasReactLikeTheFirstStudy) {
+  // reaction time = reaching for the object minus robot ready (Table 5.2), when the robot leads
+  const Params p;
+  struct Expect {
+    PersonaChoice choice;
+    const PersonaParams& figures;
+  };
+  for (const auto& e : {Expect{PersonaChoice::kNaive, p.sim.human.naive}, Expect{PersonaChoice::kSemi, p.sim.human.semi},
+                        Expect{PersonaChoice::kExpert, p.sim.human.expert}}) {
+    Scenario s = test::task(2);
+    s.initiative = Initiative::kRobot;
+    s.persona = e.choice;
+    s.transfer = TransferStyle::kHold;
+    double sum = 0;
+    int negative = 0;
+    const int n = 2000;
+    for (int seed = 0; seed < n; ++seed) {
+      const SimHuman h(p.sim.human, s, 0.2, Rng(static_cast<std::uint64_t>(seed)));
+      sum += h.truth().reaction;
+      negative += h.truth().reaction < 0;
+    }
+    // the clamp to [-1.5, 6] s and the early share move the mean a little
+    EXPECT_NEAR(sum / n, e.figures.reaction_mean, 0.35) << static_cast<int>(e.choice);
+    if (e.choice == PersonaChoice::kExpert) {
+      EXPECT_GT(negative, n / 4) << "experts often reach in before the arm stops";
+    }
+  }
+}
+
+TEST(SimHuman, HandednessAndPostureChangeTheBody) {
+  Scenario s = test::task(1);
+  s.handedness = Handedness::kLeft;
+  EXPECT_EQ(SimHuman(Params{}.sim.human, s, 0.2, Rng(1)).hand(), Side::kLeft);
+  s.handedness = Handedness::kMix;
+  s.left_share = 0.5;
+  int left = 0;
+  for (int k = 0; k < 400; ++k) left += SimHuman(Params{}.sim.human, s, 0.2, Rng(static_cast<std::uint64_t>(k))).hand() == Side::kLeft;
+  EXPECT_NEAR(left, 200, 40);
+}
+
+}  // namespace
+}  // namespace hs
