@@ -2,7 +2,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <unistd.h>
 #include <map>
 
 namespace hs::bench {
@@ -14,6 +16,7 @@ std::filesystem::path g_asset_root = HS_DEFAULT_ASSET_ROOT;
 // Google Benchmark's console table plus the ratio table against the references.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
+  explicit RatioReporter(OutputOptions options) : ConsoleReporter(options) {}
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const auto& r : runs) {
@@ -67,7 +70,13 @@ int run(const std::filesystem::path& root, const std::vector<std::string>& args)
   int argc = static_cast<int>(argv.size());
   benchmark::Initialize(&argc, argv.data());
   if (benchmark::ReportUnrecognizedArguments(argc, argv.data())) return 2;
-  RatioReporter reporter;
+  // colour only on a terminal, unless --benchmark_color says otherwise
+  bool color = isatty(STDOUT_FILENO) != 0;
+  for (const auto& a : args) {
+    if (a == "--benchmark_color=false" || a == "--benchmark_color=no") color = false;
+    if (a == "--benchmark_color=true" || a == "--benchmark_color=yes") color = true;
+  }
+  RatioReporter reporter(color ? benchmark::ConsoleReporter::OO_ColorTabular : benchmark::ConsoleReporter::OO_Tabular);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;
