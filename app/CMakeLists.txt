@@ -5,8 +5,15 @@ add_executable(handover-studio
   cmd_params.cpp
   cmd_model.cpp
   cmd_sim.cpp
+  cmd_snapshot.cpp
+  session.cpp
+  live_session.cpp
+  gui.cpp
   progress.cpp
 )
-target_link_libraries(handover-studio PRIVATE hs::core hs::viz hs_bench_cases CLI11::CLI11 spdlog::spdlog)
+find_package(glfw3 REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+target_link_libraries(handover-studio PRIVATE hs::core hs::viz hs_bench_cases CLI11::CLI11 spdlog::spdlog glfw
+                                              PkgConfig::IMGUI Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(handover-studio PRIVATE HS_DEFAULT_ASSET_ROOT="${PROJECT_SOURCE_DIR}")
 hs_warnings(handover-studio)

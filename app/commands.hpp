@@ -13,7 +13,7 @@
 
 namespace hs::app {
 
-enum ExitCode : int { kOk = 0, kFailed = 1, kBadInput = 2 };
+enum ExitCode : int { kOk = 0, kFailed = 1, kBadInput = 2, kNoDisplay = 3 };
 
 /// What every subcommand shares: where the assets are and the effective parameters.
 struct Context {
@@ -50,6 +50,31 @@ struct SimArgs {
   std::filesystem::path depth_png;  ///< write the last depth frame here (false colour)
 };
 int sim(const Context& ctx, const SimArgs& args);
+
+// snapshot: one frame rendered off-screen
+struct SnapshotArgs {
+  std::filesystem::path scenario = "config/scenarios/task01_random_give.yaml";
+  double time = 3.0;
+  std::string camera = "operator";
+  std::string size = "1280x720";
+  std::filesystem::path out = "snapshot.png";
+  std::optional<std::uint64_t> seed;
+};
+int snapshot(const Context& ctx, const SnapshotArgs& args);
+/// "WxH" with 16..8192 pixels per side.
+std::optional<std::pair<int, int>> parse_size(const std::string& text);
+
+// gui: the studio window (GLFW + ImGui); kNoDisplay when there is no display
+struct GuiArgs {
+  std::filesystem::path scenario = "config/scenarios/task01_random_give.yaml";
+  std::optional<std::uint64_t> seed;
+  int width = 1600, height = 900;
+  bool vsync = true;
+  long frames = 0;                     ///< > 0: run this many frames, then report and exit (smoke test)
+  std::filesystem::path screenshot;    ///< with frames: save the last frame here, fail when blank
+  std::vector<std::pair<std::string, std::string>> set;  ///< with frames: parameter edits half way
+};
+int gui(const Context& ctx, const GuiArgs& args);
 
 /// The robot model of the parameters (warnings logged).
 RobotModel load_robot(const Context& ctx);

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::info);
 
   CLI::App cli{kAbout, "handover-studio"};
-  cli.require_subcommand(1);
+  cli.require_subcommand(0, 1);
   cli.fallthrough();
   Context ctx;
   ctx.asset_root = HS_DEFAULT_ASSET_ROOT;
@@ -76,6 +76,34 @@ int main(int argc, char** argv) {
   std::string depth_png;
   sim_cmd->add_option("--depth-png", depth_png, "write the last depth camera frame as a false-colour PNG");
 
+  // snapshot
+  auto* snap_cmd = cli.add_subcommand("snapshot", "render one frame off-screen (no display needed) to a PNG");
+  SnapshotArgs snap;
+  std::string snap_scenario = snap.scenario.string(), snap_out = snap.out.string();
+  std::uint64_t snap_seed = 0;
+  snap_cmd->add_option("--scenario", snap_scenario, "scenario YAML")->capture_default_str();
+  snap_cmd->add_option("--time", snap.time, "simulated time of the frame [s]")->capture_default_str();
+  snap_cmd->add_option("--camera", snap.camera, "operator | participant | top | side | robot-eye")->capture_default_str();
+  snap_cmd->add_option("--size", snap.size, "WIDTHxHEIGHT")->capture_default_str();
+  snap_cmd->add_option("--out", snap_out, "output PNG")->capture_default_str();
+  auto* o_snap_seed = snap_cmd->add_option("--seed", snap_seed, "random seed (default: the scenario's)");
+
+  // gui
+  auto* gui_cmd = cli.add_subcommand("gui", "the studio window on the simulator (the default without a subcommand)");
+  GuiArgs gargs;
+  std::string gui_scenario = gargs.scenario.string(), gui_shot;
+  std::uint64_t gui_seed = 0;
+  std::vector<std::string> gui_set;
+  gui_cmd->add_option("--scenario", gui_scenario, "scenario YAML")->capture_default_str();
+  auto* o_gui_seed = gui_cmd->add_option("--seed", gui_seed, "random seed (default: the scenario's)");
+  gui_cmd->add_option("--width", gargs.width, "window width")->check(CLI::Range(320, 8192));
+  gui_cmd->add_option("--height", gargs.height, "window height")->check(CLI::Range(240, 8192));
+  gui_cmd->add_option("--frames", gargs.frames, "run this many frames, print frame times and exit (smoke test)")
+      ->check(CLI::Range(1L, 1000000L));
+  gui_cmd->add_option("--screenshot", gui_shot, "with --frames: save the last frame, fail when it is blank");
+  gui_cmd->add_option("--set", gui_set, "with --frames: NAME=VALUE parameter edit made through the panel half way");
+  gui_cmd->add_flag("!--no-vsync", gargs.vsync, "do not wait for the display's refresh");
+
   // bench
   auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
   bench->allow_extras();
@@ -109,6 +137,33 @@ int main(int argc, char** argv) {
       if (*o_seed) sargs.seed = seed;
       sargs.depth_png = depth_png;
       return sim(ctx, sargs);
+    }
+    if (*snap_cmd) {
+      snap.scenario = snap_scenario;
+      snap.out = snap_out;
+      if (*o_snap_seed) snap.seed = snap_seed;
+      return snapshot(ctx, snap);
+    }
+    if (*gui_cmd || cli.get_subcommands().empty()) {
+      gargs.scenario = gui_scenario;
+      gargs.screenshot = gui_shot;
+      if (*o_gui_seed) gargs.seed = gui_seed;
+      for (const auto& kv : gui_set) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos) {
+          std::fprintf(stderr, "error: --set: expected NAME=VALUE, got '%s'\n", kv.c_str());
+          return kBadInput;
+        }
+        gargs.set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      }
+      const int rc = gui(ctx, gargs);
+      if (rc != kNoDisplay) return rc;
+      if (gargs.frames > 0) return kFailed;  // a smoke test needs its display
+      // the default command without a display: the headless equivalent
+      std::fprintf(stderr, "no display: running the simulator headless instead (see `handover-studio --help`)\n");
+      SimArgs headless;
+      headless.scenario = gargs.scenario;
+      return sim(ctx, headless);
     }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
   } catch (const hs::InputError& e) {

@@ -16,6 +16,7 @@ add_library(hs_core
   src/sim/depth_camera.cpp
   src/sim/detectors.cpp
   src/sim/world.cpp
+  src/stack/scene_builder.cpp
 )
 add_library(hs::core ALIAS hs_core)
 target_include_directories(hs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

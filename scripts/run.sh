@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Sets up a fresh Debian 12 machine (packages + build) and runs handover-studio on the built-in
-# simulator. Arguments go to the run, e.g. scripts/run.sh --scenario config/scenarios/task08_early_take.yaml
+# Sets up a fresh Debian 12 machine (packages + build) and opens the studio window on the built-in
+# simulator; without a display it runs the simulator headless instead. Arguments go to the window,
+# e.g. scripts/run.sh --scenario config/scenarios/task08_early_take.yaml
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$here/scripts/setup.sh"
 exe=${HS_BUILD_DIR:-$here/build}/app/handover-studio
-exec "$exe" sim --scenario config/scenarios/task01_random_give.yaml "$@"
+exec "$exe" gui "$@"

@@ -33,11 +33,24 @@ gtest_discover_tests(hs_sim_tests DISCOVERY_TIMEOUT 60)
 add_executable(hs_viz_mr_tests
   unit/viz/image_test.cpp
   unit/viz/offscreen_gl_test.cpp
+  unit/viz/renderer_gl_test.cpp
   unit/mr/topics_test.cpp
 )
 target_link_libraries(hs_viz_mr_tests PRIVATE hs::viz hs::mr GTest::gtest GTest::gtest_main)
+target_compile_definitions(hs_viz_mr_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hs_warnings(hs_viz_mr_tests)
 gtest_discover_tests(hs_viz_mr_tests DISCOVERY_TIMEOUT 60)
+
+# The studio window under a virtual display: opens, runs frames, edits a parameter through the
+# panel, takes a screenshot that must not be blank (exit 1 otherwise).
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME GuiSmoke.UnderXvfb
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:handover-studio> gui --frames 40
+                   --width 1280 --height 720 --no-vsync --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_smoke.png
+                   --set sim.camera.noise_k=0.004)
+  set_tests_properties(GuiSmoke.UnderXvfb PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "parameter revision 1")
+endif()
 
 # The executable as a user runs it: exit codes and messages.
 add_executable(hs_cli_tests integration/cli_test.cpp)

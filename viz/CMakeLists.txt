@@ -6,8 +6,13 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 add_library(hs_viz
   src/image.cpp
   src/offscreen_context.cpp
+  src/gl.cpp
+  src/camera.cpp
+  src/renderer.cpp
 )
 add_library(hs::viz ALIAS hs_viz)
 target_include_directories(hs_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hs_viz PUBLIC hs::core PRIVATE PkgConfig::OSMESA PkgConfig::STB)
+target_link_libraries(hs_viz PUBLIC hs::core PRIVATE PkgConfig::STB ${CMAKE_DL_LIBS})
+# OSMesa: headers only; the library is opened at run time (offscreen_context.cpp)
+target_include_directories(hs_viz SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS} ${STB_INCLUDE_DIRS})
 hs_warnings(hs_viz)

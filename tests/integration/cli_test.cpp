@@ -35,7 +35,7 @@ TEST(Cli, HelpListsTheSubcommands) {
 }
 
 TEST(Cli, BadArgumentsExitTwoWithAUsageLine) {
-  for (const char* args : {"", "no-such-command", "params", "model fk --chain", "params list --bogus"}) {
+  for (const char* args : {"no-such-command", "params", "model fk --chain", "params list --bogus", "--frobnicate"}) {
     const Outcome r = run(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("usage: handover-studio"), std::string::npos) << args << "\n" << r.output;
@@ -136,6 +136,38 @@ TEST(Cli, SimBadInput) {
       << bad.output;
   EXPECT_EQ(run("sim --scenario /nonexistent.yaml").status, 2);
   EXPECT_EQ(run("sim --duration -3").status, 2);
+}
+
+TEST(Cli, SnapshotRendersOffscreenWithoutADisplay) {
+  const std::string out = ::testing::TempDir() + "/hs_snapshot.png";
+  std::remove(out.c_str());
+  const Outcome r = run("snapshot --scenario config/scenarios/task02_random_take.yaml --time 2.5 --camera side --size 320x200 --out " + out);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("320x200, side view at t = 2.50 s"), std::string::npos) << r.output;
+  std::FILE* f = std::fopen(out.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  unsigned char magic[4] = {0};
+  EXPECT_EQ(std::fread(magic, 1, 4, f), 4u);
+  std::fclose(f);
+  EXPECT_EQ(magic[1], 'P');
+  EXPECT_EQ(magic[2], 'N');
+}
+
+TEST(Cli, SnapshotBadInput) {
+  const Outcome preset = run("snapshot --camera fisheye");
+  EXPECT_EQ(preset.status, 2);
+  EXPECT_NE(preset.output.find("--camera: unknown preset 'fisheye' (expected operator, participant, top, side, robot-eye)"),
+            std::string::npos) << preset.output;
+  for (const char* size : {"10x10", "1280", "axb", "9000x100"}) {
+    const Outcome r = run(std::string("snapshot --size ") + size);
+    EXPECT_EQ(r.status, 2) << size;
+    EXPECT_NE(r.output.find("is not WIDTHxHEIGHT"), std::string::npos) << r.output;
+  }
+  const Outcome late = run("snapshot --time 999");
+  EXPECT_EQ(late.status, 2);
+  EXPECT_NE(late.output.find("--time: 999 s is outside the scenario (0 to 25 s)"), std::string::npos) << late.output;
+  EXPECT_EQ(run("snapshot --time -1").status, 2);
+  EXPECT_EQ(run("snapshot --out /nonexistent/dir/x.png --size 64x64 --time 0.1").status, 2);
 }
 
 }  // namespace

@@ -391,10 +391,62 @@ void SimWorld::send(const Commands& c) {
   for (const auto& h : c.hands) robot_.command(t, h);
 }
 
+void SimWorld::update_live_params(const Params& p) {
+  params_.sim.ft.force_noise = p.sim.ft.force_noise;
+  params_.sim.ft.torque_noise = p.sim.ft.torque_noise;
+  params_.sim.camera.noise_k = p.sim.camera.noise_k;
+  params_.sim.camera.dropout = p.sim.camera.dropout;
+  params_.sim.camera.edge_dropout = p.sim.camera.edge_dropout;
+  camera_.set_noise(p.sim.camera);
+  if (p.sim.robot.stiffness != params_.sim.robot.stiffness) robot_.set_arm_stiffness(p.sim.robot.stiffness);
+  params_.sim.robot.stiffness = p.sim.robot.stiffness;
+  params_.sim.robot.damping_ratio = p.sim.robot.damping_ratio;
+  robot_.set_damping_ratio(p.sim.robot.damping_ratio);
+}
+
 std::vector<CommandRejection> SimWorld::take_rejections() {
   std::vector<CommandRejection> out;
   out.swap(rejections_);
   return out;
+}
+
+}  // namespace hs
+
+namespace hs {
+
+void add_simulator_truth(const SimWorld& world, Scene& scene) {
+  std::vector<RayPrimitive> prims;
+  human_primitives(world.human().body(), prims);
+  const Eigen::Vector4f skin(0.86f, 0.70f, 0.58f, 1.0f), cloth(0.32f, 0.45f, 0.62f, 1.0f),
+      trousers(0.25f, 0.26f, 0.30f, 1.0f);
+  scene.person.body.clear();
+  for (const RayPrimitive& p : prims) {
+    SceneShape s;
+    s.a = p.a.cast<double>();
+    s.b = p.b.cast<double>();
+    s.radius = p.radius;
+    s.axes = p.axes.cast<double>();
+    s.half = p.half.cast<double>();
+    switch (p.type) {
+      case RayPrimitive::Type::kSphere: s.type = SceneShape::Type::kSphere; break;
+      case RayPrimitive::Type::kCapsule: s.type = SceneShape::Type::kCapsule; break;
+      case RayPrimitive::Type::kCylinder: s.type = SceneShape::Type::kCylinder; break;
+      case RayPrimitive::Type::kBox: s.type = SceneShape::Type::kBox; break;
+      case RayPrimitive::Type::kEllipsoid: s.type = SceneShape::Type::kEllipsoid; break;
+    }
+    const bool hand = p.label == SurfaceLabel::kHumanHandRight || p.label == SurfaceLabel::kHumanHandLeft;
+    const bool head = p.type == RayPrimitive::Type::kSphere;
+    const bool leg = p.type == RayPrimitive::Type::kCapsule && p.label == SurfaceLabel::kHumanBody &&
+                     std::max(p.a.z(), p.b.z()) < 0.95f * static_cast<float>(world.human().body().pelvis.z());
+    s.rgba = hand || head ? skin : (leg ? trousers : cloth);
+    scene.person.body.push_back(s);
+  }
+  scene.person.present = true;
+  scene.object.known = true;
+  scene.object.pose = world.object().pose;
+  scene.object.radius = world.params().object.radius;
+  scene.object.length = world.params().object.length;
+  scene.object.holder = std::string(kObjectHolderNames[static_cast<int>(world.object().holder)]);
 }
 
 }  // namespace hs

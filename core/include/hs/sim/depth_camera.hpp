@@ -28,6 +28,12 @@ class DepthCamera {
   double fy() const { return fy_; }
   double cx() const { return cx_; }
   double cy() const { return cy_; }
+  /// Takes over the noise and drop-out settings (not the geometry).
+  void set_noise(const SimCameraParams& p) {
+    params_.noise_k = p.noise_k;
+    params_.dropout = p.dropout;
+    params_.edge_dropout = p.edge_dropout;
+  }
   /// Pixel of a point in the optical frame (may lie outside the image); false behind the camera.
   bool project(const Vec3& p, Eigen::Vector2d& pixel) const;
 

@@ -28,6 +28,7 @@ class SimRobot {
   std::optional<std::string> command(Seconds now, const JointTrajectory& trajectory);
   void command(Seconds now, const HandCommand& hand);
   void set_arm_stiffness(double stiffness);
+  void set_damping_ratio(double zeta) { params_.damping_ratio = zeta; }
   void emergency_stop(Seconds now);
   void release_stop();
   bool stopped() const { return estop_; }

@@ -65,6 +65,9 @@ class SimWorld final : public Source {
   std::vector<CommandRejection> take_rejections() override;
   bool finished() const override { return now() >= scenario_.duration; }
 
+  /// Takes over the live-tunable simulator parameters (noise, stiffness, damping) between ticks.
+  void update_live_params(const Params& params);
+  const Params& params() const { return params_; }
   const Scenario& scenario() const { return scenario_; }
   const RobotModel& model() const { return model_; }
   const SimRobot& robot() const { return robot_; }
@@ -138,5 +141,14 @@ class SimWorld final : public Source {
   bool human_gripped_ = false;
   HumanPhase last_phase_ = HumanPhase::kApproach;
 };
+
+}  // namespace hs
+
+#include "hs/common/scene.hpp"
+
+namespace hs {
+
+/// Adds what only the simulator knows to a Scene: the person's true body, the object and its holder.
+void add_simulator_truth(const SimWorld& world, Scene& scene);
 
 }  // namespace hs

@@ -1,0 +1,60 @@
+// A Session on its own thread, paced to the wall clock (times a speed factor). The stack thread
+// owns the session; readers take the latest Scene through a short lock and work unlocked;
+// parameter edits and operator commands are queued and applied at the start of the next tick.
+#pragma once
+
+#include "session.hpp"
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace hs::app {
+
+class LiveSession {
+ public:
+  LiveSession(const RobotModel& model, const Params& params, Scenario scenario, std::uint64_t seed);
+  ~LiveSession();
+  LiveSession(const LiveSession&) = delete;
+  LiveSession& operator=(const LiveSession&) = delete;
+
+  /// The latest Scene (never blocks for longer than a pointer copy).
+  ScenePtr scene() const;
+  /// Queued, applied between ticks; returns the revision the edit will carry.
+  int set_params(const Params& params);
+  void send(const Commands& commands);
+  /// Starts the scenario again (new seed, other scenario) with the current parameters.
+  void restart(const Scenario& scenario, std::uint64_t seed);
+  void set_paused(bool paused);
+  bool paused() const { return paused_; }
+  void set_speed(double speed);
+  double speed() const { return speed_; }
+  int applied_revision() const { return applied_revision_; }
+  /// Wall time per tick of the stack thread, for the status line [ms].
+  double tick_ms() const { return tick_ms_; }
+
+ private:
+  void run();
+
+  const RobotModel& model_;
+  mutable std::mutex mutex_;  // guards the queues, the scene pointer and the restart request
+  std::condition_variable wake_;
+  ScenePtr scene_;
+  std::deque<std::pair<Params, int>> param_queue_;
+  std::deque<Commands> command_queue_;
+  std::optional<std::pair<Scenario, std::uint64_t>> restart_;
+  Params params_;
+  int next_revision_ = 1;
+  std::atomic<int> applied_revision_{0};
+  std::atomic<bool> paused_{false};
+  std::atomic<double> speed_{1.0};
+  std::atomic<double> tick_ms_{0.0};
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<Session> session_;  // owned by the thread once it runs
+  std::thread thread_;
+};
+
+}  // namespace hs::app

@@ -1,0 +1,32 @@
+#include "session.hpp"
+
+namespace hs::app {
+
+Session::Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed)
+    : model_(model),
+      params_(params),
+      world_(std::make_unique<SimWorld>(model, params, scenario, seed)),
+      scene_builder_(model, params) {}
+
+void Session::tick() {
+  const SensorBatch batch = world_->advance(world_->now() + tick_period());
+  scene_builder_.consume(batch);
+}
+
+Scene Session::scene() const {
+  Scene s = scene_builder_.scene(world_->now(), world_->name());
+  s.param_revision = revision_;
+  add_simulator_truth(*world_, s);
+  // until the behaviour exists, the person's simulated phase is shown
+  s.phase = std::string(kHumanPhaseNames[static_cast<int>(world_->human().truth().phase)]);
+  for (const auto& e : world_->events()) s.phase_history.push_back({e.t, "", e.what, "simulator"});
+  return s;
+}
+
+void Session::set_params(const Params& params, int revision) {
+  params_ = params;
+  revision_ = revision;
+  world_->update_live_params(params);
+}
+
+}  // namespace hs::app

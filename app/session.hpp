@@ -1,0 +1,44 @@
+// A handover session: a Source (the built-in simulator for now) stepped tick by tick, and the
+// Scene it produces. Single-threaded and deterministic; the GUI runs one on its own thread
+// (LiveSession) and `snapshot`, `sim` and the evaluations run one directly.
+#pragma once
+
+#include "commands.hpp"
+
+#include "hs/common/scene.hpp"
+#include "hs/sim/world.hpp"
+#include "hs/stack/scene_builder.hpp"
+
+#include <memory>
+
+namespace hs::app {
+
+class Session {
+ public:
+  Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed);
+
+  /// One tick of the stack (10 ms).
+  void tick();
+  Seconds now() const { return world_->now(); }
+  bool finished() const { return world_->finished(); }
+  double tick_period() const { return 0.01; }
+
+  Scene scene() const;
+  /// Live parameter edits, applied between ticks.
+  void set_params(const Params& params, int revision);
+  int param_revision() const { return revision_; }
+  void send(const Commands& commands) { world_->send(commands); }
+
+  const SimWorld& world() const { return *world_; }
+  const Params& params() const { return params_; }
+  const RobotModel& model() const { return model_; }
+
+ private:
+  const RobotModel& model_;
+  Params params_;
+  std::unique_ptr<SimWorld> world_;
+  SceneBuilder scene_builder_;
+  int revision_ = 0;
+};
+
+}  // namespace hs::app
