@@ -9,6 +9,8 @@ add_executable(handover-studio
   session.cpp
   live_session.cpp
   gui.cpp
+  eval_common.cpp
+  cmd_eval_tracking.cpp
   progress.cpp
 )
 find_package(glfw3 REQUIRED)

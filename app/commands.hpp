@@ -76,6 +76,10 @@ struct GuiArgs {
 };
 int gui(const Context& ctx, const GuiArgs& args);
 
+// evaluations (eval_common.hpp has their shared arguments)
+struct EvalArgs;
+int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
+
 /// The robot model of the parameters (warnings logged).
 RobotModel load_robot(const Context& ctx);
 

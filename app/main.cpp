@@ -1,6 +1,7 @@
 // handover-studio: one executable, subcommands. This file holds the command line (CLI11) and
 // nothing else; the work is in the cmd_*.cpp files.
 #include "commands.hpp"
+#include "eval_common.hpp"
 
 #include "harness.hpp"
 #include "hs/common/error.hpp"
@@ -14,6 +15,15 @@ namespace {
 
 constexpr const char* kAbout =
     "handover-studio: run, watch, tune and share human-robot object handovers (Floka: Meka M1 + Floka head)";
+
+// The options every evaluation command shares (DESIGN.md).
+void add_eval_options(CLI::App* cmd, hs::app::EvalArgs& e, std::string& out) {
+  cmd->add_option("--tasks", e.tasks, "all | 3 | 1,4,6 | 2-5")->capture_default_str();
+  cmd->add_option("--persona", e.persona, "naive | semi | expert | mix | all (each of the three)")->capture_default_str();
+  cmd->add_option("--trials", e.trials, "seeds per task and persona")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--seed", e.seed, "first seed")->capture_default_str();
+  cmd->add_option("--out", out, "output folder (summary.json, CSV, PNG)")->capture_default_str();
+}
 
 }  // namespace
 
@@ -104,6 +114,13 @@ int main(int argc, char** argv) {
   gui_cmd->add_option("--set", gui_set, "with --frames: NAME=VALUE parameter edit made through the panel half way");
   gui_cmd->add_flag("!--no-vsync", gargs.vsync, "do not wait for the display's refresh");
 
+  // eval-tracking
+  auto* evt = cli.add_subcommand("eval-tracking", "score the hand tracker on the simulator (tasks x personas x seeds x hard cases)");
+  EvalArgs evt_args;
+  std::string evt_out = "out/eval-tracking", evt_conditions = "all";
+  add_eval_options(evt, evt_args, evt_out);
+  evt->add_option("--conditions", evt_conditions, "all | normal,hand_near_body,folded_arms,left_hand")->capture_default_str();
+
   // bench
   auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
   bench->allow_extras();
@@ -164,6 +181,10 @@ int main(int argc, char** argv) {
       SimArgs headless;
       headless.scenario = gargs.scenario;
       return sim(ctx, headless);
+    }
+    if (*evt) {
+      evt_args.out = evt_out;
+      return eval_tracking(ctx, evt_args, evt_conditions);
     }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
   } catch (const hs::InputError& e) {

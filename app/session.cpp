@@ -6,15 +6,19 @@ Session::Session(const RobotModel& model, const Params& params, const Scenario& 
     : model_(model),
       params_(params),
       world_(std::make_unique<SimWorld>(model, params, scenario, seed)),
-      scene_builder_(model, params) {}
+      perception_(model, params) {}
 
 void Session::tick() {
   const SensorBatch batch = world_->advance(world_->now() + tick_period());
-  scene_builder_.consume(batch);
+  // the object the robot carries (until the behaviour tracks its own grasp, from the simulator)
+  std::optional<Iso3> carried;
+  const auto holder = world_->object().holder;
+  if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = world_->object().pose;
+  perception_.consume(batch, world_->now(), carried);
 }
 
 Scene Session::scene() const {
-  Scene s = scene_builder_.scene(world_->now(), world_->name());
+  Scene s = perception_.scene(world_->now(), world_->name());
   s.param_revision = revision_;
   add_simulator_truth(*world_, s);
   // until the behaviour exists, the person's simulated phase is shown
@@ -27,6 +31,7 @@ void Session::set_params(const Params& params, int revision) {
   params_ = params;
   revision_ = revision;
   world_->update_live_params(params);
+  perception_.set_params(params);
 }
 
 }  // namespace hs::app

@@ -7,7 +7,7 @@
 
 #include "hs/common/scene.hpp"
 #include "hs/sim/world.hpp"
-#include "hs/stack/scene_builder.hpp"
+#include "hs/stack/perception_stage.hpp"
 
 #include <memory>
 
@@ -30,6 +30,7 @@ class Session {
   void send(const Commands& commands) { world_->send(commands); }
 
   const SimWorld& world() const { return *world_; }
+  const PerceptionStage& perception() const { return perception_; }
   const Params& params() const { return params_; }
   const RobotModel& model() const { return model_; }
 
@@ -37,7 +38,7 @@ class Session {
   const RobotModel& model_;
   Params params_;
   std::unique_ptr<SimWorld> world_;
-  SceneBuilder scene_builder_;
+  PerceptionStage perception_;
   int revision_ = 0;
 };
 

@@ -121,3 +121,37 @@ sim:
       test_share: 0.25  # share pulling the object away as the hand closes range 0..1
       no_force_share: 0.1  # share applying no force in a free transfer range 0..1
       delay_share: 0.3  # share introducing extra delays range 0..1
+perception:
+  start_distance: 1.2  # hand tracking starts when the person comes this close [m] range 0.3..5 (live)
+  start_standing_distance: 2  # or stands still within this distance [m] range 0.3..5 (live)
+  tracker:
+    backend: "organized"  # organised-cloud pipeline or PCL's generic one (one of: organized pcl)
+    hand: "auto"  # hand picked at initialisation (one of: auto right left) (live)
+    crop_radius: 0.15  # first crop radius r [m] range 0.03..0.5 (live)
+    inner_radius: 0.1  # second crop radius [m] range 0.02..0.5 (live)
+    mean_shift_radius: 0.06  # mean-shift radius d_ms (eq 8.1) [m] range 0.01..0.3 (live)
+    mean_shift_iterations: 8  # mean-shift steps range 1..50 (live)
+    centre_radius: 0.1  # estimate = centroid of the points this close to the mean-shift result (0: off) [m] range 0..0.3 (live)
+    tip_length: 0.09  # hand = centroid of the limb's last stretch away from the body (0: plain centroid) [m] range 0..0.3 (live)
+    view_offset: 0.02  # the hand centre lies this much behind the visible surface [m] range 0..0.1 (live)
+    neighbour_radius: 0.025  # normal/boundary neighbourhood [m] range 0.005..0.1 (live)
+    boundary_angle: 1.5708  # angular gap that makes a boundary point [rad] range 0.3..3.1 (live)
+    min_points: 12  # boundary points needed to move the track range 1..1000 (live)
+    max_misses: 8  # frames without update before lost range 1..300 (live)
+    max_speed: 3.5  # faster jumps are rejected [m/s] range 0.1..20 (live)
+    velocity_smoothing: 0.5  # weight of the newest velocity estimate range 0.01..1 (live)
+    recovery_every: 5  # recovery search every n-th frame range 1..100 (live)
+    box_min: [0.3, -0.9, 0.45]  # handover box corner (base frame) [m] range -5..5 (live)
+    box_max: [1.7, 0.9, 1.75]  # handover box corner (base frame) [m] range -5..5 (live)
+    min_boundary_share: 0.2  # boundary share a hand-like region needs (recovery) range 0..1 (live)
+    init_timeout: 2  # depth-only initialisation after this long without keypoints [s] range 0.1..60 (live)
+    catchup_speed: 1.7  # queued frames processed per new frame while catching up range 1..100 (live)
+    max_queue: 3  # depth frames kept while waiting for keypoints [s] range 0.1..30
+    drift_threshold: 0.12  # keypoints this far from the track at their capture time count as drift [m] range 0.02..2 (live)
+    drift_detections: 2  # drifting detections in a row that restart the track from the keypoints range 1..100 (live)
+    rewind: 0.6  # depth frames kept to re-track from a keypoint [s] range 0.1..5
+  self_filter:
+    links: ["handmount_right", "right_index_proximal", "right_index_distal", "right_middle_proximal", "right_middle_distal", "right_ring_proximal", "right_ring_distal", "right_thumb_proximal", "right_thumb_distal", "right_forearm", "handmount_left", "left_index_proximal", "left_index_distal", "left_middle_proximal", "left_middle_distal", "left_ring_proximal", "left_ring_distal", "left_thumb_proximal", "left_thumb_distal", "left_forearm"]  # robot links whose collision shapes are cut out of the cloud
+    margin: 0.015  # inflation of those shapes [m] range 0..0.2 (live)
+    filter_object: true  # cut out the object while the robot carries it (live)
+    object_margin: 0.008  # inflation of the carried object [m] range 0..0.2 (live)

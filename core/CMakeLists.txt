@@ -17,6 +17,12 @@ add_library(hs_core
   src/sim/detectors.cpp
   src/sim/world.cpp
   src/stack/scene_builder.cpp
+  src/stack/perception_stage.cpp
+  src/perception/self_filter.cpp
+  src/perception/organized.cpp
+  src/perception/pcl_stepper.cpp
+  src/perception/hand_tracker.cpp
+  src/perception/opencv_pose_detector.cpp
 )
 add_library(hs::core ALIAS hs_core)
 target_include_directories(hs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -24,4 +30,11 @@ target_include_directories(hs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(hs_core
   PUBLIC Eigen3::Eigen hs::kdl
   PRIVATE urdfdom::urdfdom_model fcl assimp::assimp yaml-cpp tinyxml2 console_bridge)
+# PCL only inside src/perception/pcl_stepper.cpp (its headers cost ~7 s and 0.7 GB per unit)
+find_package(PCL REQUIRED COMPONENTS common kdtree search features)
+target_include_directories(hs_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(hs_core PRIVATE ${PCL_LIBRARIES})
+# OpenCV DNN for the optional keypoint backend (the imported targets bring its headers as SYSTEM)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc dnn)
+target_link_libraries(hs_core PRIVATE opencv_core opencv_imgproc opencv_dnn)
 hs_warnings(hs_core)

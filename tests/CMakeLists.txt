@@ -29,11 +29,23 @@ target_compile_definitions(hs_sim_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_
 hs_warnings(hs_sim_tests)
 gtest_discover_tests(hs_sim_tests DISCOVERY_TIMEOUT 60)
 
+# Perception: the hand tracker on simulated depth frames, the keypoint detector backend.
+add_executable(hs_perception_tests
+  unit/perception/tracker_test.cpp
+  unit/perception/keypoint_detector_test.cpp
+)
+target_link_libraries(hs_perception_tests PRIVATE hs::core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hs_perception_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       HS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+hs_warnings(hs_perception_tests)
+gtest_discover_tests(hs_perception_tests DISCOVERY_TIMEOUT 60)
+
 # viz/ and mr_bridge/ units; GL tests are named Gl* and skip without a context.
 add_executable(hs_viz_mr_tests
   unit/viz/image_test.cpp
   unit/viz/offscreen_gl_test.cpp
   unit/viz/renderer_gl_test.cpp
+  unit/viz/plot_test.cpp
   unit/mr/topics_test.cpp
 )
 target_link_libraries(hs_viz_mr_tests PRIVATE hs::viz hs::mr GTest::gtest GTest::gtest_main)

@@ -170,4 +170,36 @@ TEST(Cli, SnapshotBadInput) {
   EXPECT_EQ(run("snapshot --out /nonexistent/dir/x.png --size 64x64 --time 0.1").status, 2);
 }
 
+std::string read_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return {};
+  std::string text;
+  std::array<char, 4096> buf;
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) text.append(buf.data(), n);
+  std::fclose(f);
+  return text;
+}
+
+TEST(Cli, EvalTrackingWritesSummaryCsvAndPlot) {
+  const std::string out = ::testing::TempDir() + "/hs_eval_tracking";
+  const Outcome r = run("eval-tracking --tasks 3 --persona naive --conditions normal,left_hand --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = read_file(out + "/summary.json");
+  for (const char* key : {"\"frames\"", "\"median_error_m\"", "\"p95_error_m\"", "\"lost_fraction\"", "\"false_lock_count\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  EXPECT_NE(summary.find("\"trials\": 2"), std::string::npos) << summary;
+  EXPECT_FALSE(read_file(out + "/tracking.png").empty());
+  EXPECT_NE(read_file(out + "/frames.csv").find("trial,task,persona"), std::string::npos);
+}
+
+TEST(Cli, EvalTrackingBadInput) {
+  EXPECT_EQ(run("eval-tracking --conditions upside_down").status, 2);
+  const Outcome task = run("eval-tracking --tasks 11");
+  EXPECT_EQ(task.status, 2);
+  EXPECT_NE(task.output.find("no task 11"), std::string::npos) << task.output;
+  EXPECT_EQ(run("eval-tracking --persona guru").status, 2);
+  EXPECT_EQ(run("eval-tracking --tasks x").status, 2);
+}
+
 }  // namespace

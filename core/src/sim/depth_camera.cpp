@@ -132,6 +132,10 @@ PointCloud DepthCamera::render(Seconds stamp, const std::string& frame, const Is
   cloud.width = w;
   cloud.height = h;
   cloud.camera_pose = camera_pose;
+  cloud.fx = fx_;
+  cloud.fy = fy_;
+  cloud.cx = cx_;
+  cloud.cy = cy_;
   cloud.points.assign(n, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   const float k = static_cast<float>(params_.noise_k * noise_scale);
   const float jump = static_cast<float>(params_.edge_jump);

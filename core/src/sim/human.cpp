@@ -113,8 +113,14 @@ SimHuman::SimHuman(const SimHumanParams& params, const Scenario& scenario, doubl
   truth_.stop_distance = rng_.clamped_normal(p_.stop_distance_mean, p_.stop_distance_sd, 0.75, 1.6);
   truth_.reach_duration = rng_.clamped_normal(p_.reach_duration_mean, p_.reach_duration_sd, 0.6, 2.2);
   if (style == TransferStyle::kEarly) truth_.reach_duration *= 0.8;
-  otp_distance_ = posture_ == Posture::kHandNearBody ? rng_.clamped_normal(0.3, 0.05, 0.2, 0.4)
-                                                     : rng_.clamped_normal(p_.otp_distance_mean, p_.otp_distance_sd, 0.4, 0.9);
+  // 0.65 m in front of the giver at the usual 1.16 m apart: close to the midpoint, so it scales with
+  // the distance the person stopped at, and stays 0.5 m in front of the robot's torso (its arms'
+  // reach, and where its chest camera sees hands): a person standing close holds it nearer the body
+  const double scale = truth_.stop_distance / p_.stop_distance_mean;
+  otp_distance_ = posture_ == Posture::kHandNearBody
+                      ? rng_.clamped_normal(0.3, 0.05, 0.2, 0.4)
+                      : std::clamp(scale * rng_.clamped_normal(p_.otp_distance_mean, p_.otp_distance_sd, 0.4, 0.9), 0.2,
+                                   std::max(0.2, std::min(0.78, truth_.stop_distance - 0.5)));
   otp_lateral_ = rng_.clamped_normal(p_.otp_lateral, p_.otp_lateral_sd, -0.1, 0.3);
   otp_height_ = h * rng_.clamped_normal(p_.otp_height, p_.otp_height_sd, 0.45, 0.7);
   const double speed = rng_.clamped_normal(p_.walk_speed, p_.walk_speed_sd, 0.5, 1.8);
@@ -198,6 +204,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
                          (truth_.hand == Side::kRight ? -1.0 : 1.0) * otp_lateral_ * body_.left();
     if (giver_) object_offset_ = 0.04 * body_.forward() - 0.06 * Vec3::UnitZ();
     phase_start_ = t;
+    walk_start_ = t;
   }
 
   // what the person notices of the robot's hands
@@ -230,7 +237,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     truth_.reach_start = now;
     truth_.reach_start_point = palm_;
     truth_.phase = HumanPhase::kReach;
-    start_reach(now, giver_ ? truth_.planned_otp : truth_.planned_otp, truth_.reach_duration);
+    start_reach(now, truth_.planned_otp, truth_.reach_duration);
   };
   auto begin_retract = [&](Seconds now) {
     truth_.phase = HumanPhase::kRetract;
@@ -241,16 +248,20 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     bow_ = Vec3::Zero();
   };
 
+  // ---- the walk (it goes on while a reach starts during it) --------------------------------
+  {
+    const double s = walk_duration_ > 0 ? min_jerk((t - walk_start_) / walk_duration_) : 1.0;
+    body_.root = start_root_ + (stop_root_ - start_root_) * s;
+  }
+
   // ---- the phases --------------------------------------------------------------------------
   switch (truth_.phase) {
     case HumanPhase::kApproach:
     case HumanPhase::kWait: {
       if (truth_.phase == HumanPhase::kApproach) {
-        const double s = walk_duration_ > 0 ? min_jerk((t - phase_start_) / walk_duration_) : 1.0;
-        body_.root = start_root_ + (stop_root_ - start_root_) * s;
         const double distance = (horizontal(body_.root) - horizontal(view.robot_torso)).norm();
         if (reach_distance_ > 0 && distance <= reach_distance_ && truth_.reach_start < 0) begin_reach(t);
-        if (t - phase_start_ >= walk_duration_) {
+        if (t - walk_start_ >= walk_duration_) {
           truth_.stop_time = t;
           if (truth_.phase == HumanPhase::kApproach && truth_.reach_start < 0) truth_.phase = HumanPhase::kWait;
           if (initiative_ == Initiative::kHuman) {
@@ -275,20 +286,11 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         if (truth_.phase == HumanPhase::kWait) palm_ = rest_palm(side);
       }
       if (truth_.phase == HumanPhase::kApproach) palm_ = rest_palm(side);
-      if (truth_.phase == HumanPhase::kReach && truth_.stop_time < 0) {
-        // reaching while the walk finishes
-        const double s = walk_duration_ > 0 ? min_jerk((t - phase_start_) / walk_duration_) : 1.0;
-        body_.root = start_root_ + (stop_root_ - start_root_) * s;
-      }
       break;
     }
     case HumanPhase::kReach:
     case HumanPhase::kReoffer: {
-      if (truth_.stop_time < 0) {
-        const double s = walk_duration_ > 0 ? min_jerk((t - phase_start_) / walk_duration_) : 1.0;
-        body_.root = start_root_ + (stop_root_ - start_root_) * s;
-        if (t - phase_start_ >= walk_duration_) truth_.stop_time = t;
-      }
+      if (truth_.stop_time < 0 && t - walk_start_ >= walk_duration_) truth_.stop_time = t;
       if (!giver_ && !grip_) {
         // the taker homes in on the object once it is within reach
         const double to_shoulder = (grip_target - body_.shoulder[static_cast<std::size_t>(side)]).norm();
@@ -460,29 +462,36 @@ void SimHuman::update_body(Seconds t, double dt) {
   if (to_robot.norm() > 0.2) b.yaw = std::atan2(to_robot.y(), to_robot.x());
   const bool reaching = truth_.phase == HumanPhase::kReach || truth_.phase == HumanPhase::kTransfer ||
                         truth_.phase == HumanPhase::kReoffer;
-  // lean forward (from the hips) as far as the hand needs to reach its target
+  // bend forward from the hips as far as the hand needs to reach its target: the upper body turns
+  // about the hip joint, so the shoulders come forward and down
+  const double hip_height = 0.53 * h;
+  const auto bent = [&](double height_above_floor, double angle) {
+    const double r = height_above_floor - hip_height;
+    return Vec3(f * (r * std::sin(angle)) + z * (hip_height + r * std::cos(angle)));
+  };
   {
     const std::size_t a = static_cast<std::size_t>(truth_.hand);
     const double sign = a == 0 ? -1.0 : 1.0;
-    const Vec3 upright = b.root + z * 0.818 * h + l * sign * shoulder_half_;
     const double reach = 0.93 * (upper_arm_ + forearm_ + hand_len_);
     // while reaching, the body leans already for where the hand is going
     const Vec3 goal = reaching ? reach_to_ : palm_;
-    const double ahead = (goal - upright).dot(f);
-    const double need = ahead > 0 ? (goal - upright).norm() - reach : 0.0;
-    const double target = std::clamp(need * 1.15, 0.0, 0.35);
+    double target = 0.0;
+    for (double angle = 0.0; angle <= 0.7 + 1e-9; angle += 0.05) {
+      target = angle;
+      const Vec3 shoulder = b.root + bent(0.818 * h, angle) + l * sign * shoulder_half_;
+      if ((goal - shoulder).norm() <= reach) break;
+    }
     lean_ += (target - lean_) * std::min(1.0, dt / 0.25);
   }
-  const double lean = lean_;
-  const double drop = lean * lean / (0.6 * h);  // the shoulders sink a little as the body tips
-  b.pelvis = b.root + z * 0.53 * h - f * 0.15 * lean;
-  b.chest = b.root + z * (0.72 * h - 0.6 * drop) + f * 0.6 * lean;
-  b.neck = b.root + z * (0.86 * h - drop) + f * 1.05 * lean;
-  b.head = b.root + z * (0.93 * h - 1.1 * drop) + f * 1.2 * lean;
+  const double lean = lean_;  // [rad]
+  b.pelvis = b.root + z * hip_height;
+  b.chest = b.root + bent(0.72 * h, lean);
+  b.neck = b.root + bent(0.86 * h, lean);
+  b.head = b.root + bent(0.93 * h, 0.8 * lean);  // the head stays a little more upright
   b.face = b.head + f * 0.085 + z * 0.01;
   for (int s = 0; s < 2; ++s) {
     const double sign = s == 0 ? -1.0 : 1.0;
-    b.shoulder[static_cast<std::size_t>(s)] = b.root + z * (0.818 * h - drop) + l * sign * shoulder_half_ + f * lean;
+    b.shoulder[static_cast<std::size_t>(s)] = b.root + bent(0.818 * h, lean) + l * sign * shoulder_half_;
     b.hip[static_cast<std::size_t>(s)] = b.pelvis + l * sign * 0.055 * h;
   }
   // legs: a simple gait while walking

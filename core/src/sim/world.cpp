@@ -282,6 +282,7 @@ void SimWorld::capture(Seconds t) {
   FrameTruth truth;
   truth.stamp = t;
   truth.palm = human_.body().palm;
+  for (int k = 0; k < 2; ++k) truth.hand_centre[static_cast<std::size_t>(k)] = hand_centre(human_.body(), k);
   truth.active_hand = human_.hand();
   truth.phase = human_.truth().phase;
   for (std::size_t i = 0; i < cloud->points.size(); ++i) {

@@ -37,6 +37,7 @@ struct PointCloud {
   int height = 0;
   std::vector<Eigen::Vector3f> points;
   Iso3 camera_pose = Iso3::Identity();  ///< optical frame in the robot base frame at capture
+  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< pinhole intrinsics [px]; fx = 0: unknown
 
   const Eigen::Vector3f& at(int u, int v) const { return points[static_cast<std::size_t>(v) * width + u]; }
   bool valid(int u, int v) const { return std::isfinite(at(u, v).z()); }

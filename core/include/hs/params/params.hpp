@@ -3,6 +3,7 @@
 #pragma once
 
 #include "hs/params/model.hpp"
+#include "hs/params/perception.hpp"
 #include "hs/params/sim.hpp"
 
 namespace hs {
@@ -11,12 +12,14 @@ struct Params {
   ModelParams model;
   ObjectParams object;
   SimParams sim;
+  PerceptionParams perception;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v.group("model", s.model);
     v.group("object", s.object);
     v.group("sim", s.sim);
+    v.group("perception", s.perception);
   }
 };
 

@@ -125,6 +125,7 @@ class SimHuman {
 
   // running state
   Seconds phase_start_ = 0;
+  Seconds walk_start_ = 0;
   Seconds decide_at_ = -1;        // when to start the reach
   Seconds robot_motion_onset_ = -1;
   Seconds robot_still_since_ = -1;
@@ -140,7 +141,7 @@ class SimHuman {
   Vec3 palm_ = Vec3::Zero();      // current palm target of the active hand
   Vec3 palm_vel_ = Vec3::Zero();
   Vec3 force_ = Vec3::Zero();
-  double lean_ = 0.0;             // forward lean of the shoulders [m]
+  double lean_ = 0.0;             // forward bend of the upper body about the hips [rad]
   double support_ = 0.0;          // share of the object's weight the person carries
   double pp_force_ = 0.0;         // push (+) / pull (-) magnitude now
   Vec3 object_offset_ = Vec3::Zero();  // object centre relative to the palm while gripping (world axes)
@@ -158,6 +159,13 @@ class SimHuman {
 #include <vector>
 
 namespace hs {
+
+/// Centre of a whole hand (palm and fingers): 2 % of the body height beyond the palm centre along
+/// the fingers. `side` 0 = right.
+inline Vec3 hand_centre(const HumanBody& body, int side) {
+  const auto k = static_cast<std::size_t>(side);
+  return body.palm[k] + body.hand_frame[k].col(0) * (0.02 * body.height);
+}
 
 /// The body as ray-cast primitives (head, torso, limbs, palms and fingers), appended to `out`.
 void human_primitives(const HumanBody& body, std::vector<RayPrimitive>& out);

@@ -40,6 +40,7 @@ struct SimEvent {
 struct FrameTruth {
   Seconds stamp = 0;
   std::array<Vec3, 2> palm;            ///< the person's palm centres (right, left)
+  std::array<Vec3, 2> hand_centre;     ///< centres of the whole hands, fingers included (what a tracker estimates)
   std::array<int, 2> hand_pixels{0, 0};  ///< pixels showing each hand (0: hidden or out of view)
   int robot_pixels = 0, object_pixels = 0;
   Side active_hand = Side::kRight;

@@ -1,0 +1,95 @@
+#include "eval_common.hpp"
+
+#include "hs/common/error.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+namespace hs::app {
+
+std::vector<Scenario> select_tasks(const Context& ctx, const std::string& spec) {
+  const auto files = task_scenarios(ctx.resolve("config/scenarios"));
+  std::vector<Scenario> all;
+  for (const auto& f : files) all.push_back(load_scenario(f));
+  if (spec == "all") return all;
+  std::vector<int> numbers;
+  std::stringstream ss(spec);
+  for (std::string item; std::getline(ss, item, ',');) {
+    try {
+      const auto dash = item.find('-');
+      std::size_t used = 0;
+      if (dash != std::string::npos && dash > 0) {
+        const int a = std::stoi(item.substr(0, dash), &used), b = std::stoi(item.substr(dash + 1));
+        for (int k = a; k <= b; ++k) numbers.push_back(k);
+      } else {
+        numbers.push_back(std::stoi(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      }
+    } catch (const std::exception&) {
+      throw InputError({"--tasks"}, "'" + item + "' is not a task number (expected all, 3, 1,4,6 or 2-5)");
+    }
+  }
+  std::vector<Scenario> out;
+  for (int n : numbers) {
+    const auto it = std::find_if(all.begin(), all.end(), [n](const Scenario& s) { return s.task == n; });
+    if (it == all.end()) throw InputError({"--tasks"}, "no task " + std::to_string(n) + " (tasks are 1 to 10)");
+    out.push_back(*it);
+  }
+  return out;
+}
+
+std::vector<PersonaChoice> select_personas(const std::string& spec) {
+  if (spec == "all") return {PersonaChoice::kNaive, PersonaChoice::kSemi, PersonaChoice::kExpert};
+  for (int i = 0; i < 4; ++i)
+    if (kPersonaChoiceNames[i] == spec) return {static_cast<PersonaChoice>(i)};
+  throw InputError({"--persona"}, "expected naive, semi, expert, mix or all, got '" + spec + "'");
+}
+
+std::vector<Trial> trial_matrix(const Context& ctx, const EvalArgs& args) {
+  if (args.trials < 1) throw InputError({"--trials"}, "expected at least 1");
+  const auto tasks = select_tasks(ctx, args.tasks);
+  const auto personas = select_personas(args.persona);
+  std::vector<Trial> out;
+  std::uint64_t seed = args.seed;
+  for (const Scenario& t : tasks)
+    for (PersonaChoice p : personas)
+      for (int k = 0; k < args.trials; ++k) {
+        Trial trial;
+        trial.scenario = t;
+        trial.scenario.persona = p;
+        trial.seed = seed++;
+        out.push_back(trial);
+      }
+  return out;
+}
+
+void prepare_out(const std::filesystem::path& out) {
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out)) throw InputError({"--out " + out.string()}, "cannot create the folder");
+}
+
+void write_json(const std::filesystem::path& file, const nlohmann::json& j) {
+  std::ofstream f(file);
+  if (!f) throw InputError({file.string()}, "cannot write");
+  f << j.dump(2) << "\n";
+}
+
+double median(std::vector<double> v) { return percentile(std::move(v), 50.0); }
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+}  // namespace hs::app

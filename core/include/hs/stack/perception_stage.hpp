@@ -1,0 +1,42 @@
+// The perception stage of the stack: feeds the hand tracker from a Source's sensor batches (depth
+// clouds, keypoints with the camera pose of their image, the robot's own links and carried object
+// for the self-filter, the laser track of the person) and starts it when the person comes close.
+// The behaviour (core/behavior) will decide when to start; until it exists the stage starts on its
+// own by the thesis's rule: the person within 1.2 m (or standing still in front of the robot).
+#pragma once
+
+#include "hs/common/scene.hpp"
+#include "hs/perception/hand_tracker.hpp"
+#include "hs/stack/scene_builder.hpp"
+
+#include <optional>
+
+namespace hs {
+
+class PerceptionStage {
+ public:
+  PerceptionStage(const RobotModel& model, const Params& params);
+
+  /// One tick: everything that arrived; `carried_object` is the object's pose while the robot holds it.
+  void consume(const SensorBatch& batch, Seconds now, const std::optional<Iso3>& carried_object);
+  void start(Seconds now);
+  void stop();
+  void set_params(const Params& params);
+
+  const HandTracker& tracker() const { return tracker_; }
+  const SceneBuilder& scene_builder() const { return builder_; }
+  /// The Scene of the sensors plus the hand track.
+  Scene scene(Seconds now, const std::string& source) const;
+  std::optional<Seconds> started_at() const { return started_at_; }
+
+ private:
+  const RobotModel& model_;
+  Params params_;
+  SceneBuilder builder_;
+  HandTracker tracker_;
+  bool auto_start_ = true;
+  std::optional<Seconds> started_at_;
+  std::vector<Iso3> links_;
+};
+
+}  // namespace hs

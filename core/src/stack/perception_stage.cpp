@@ -1,0 +1,47 @@
+#include "hs/stack/perception_stage.hpp"
+
+namespace hs {
+
+PerceptionStage::PerceptionStage(const RobotModel& model, const Params& params)
+    : model_(model), params_(params), builder_(model, params), tracker_(model, params) {}
+
+void PerceptionStage::set_params(const Params& params) {
+  params_ = params;
+  tracker_.set_params(params);
+}
+
+void PerceptionStage::start(Seconds now) {
+  tracker_.start(now);
+  started_at_ = now;
+}
+
+void PerceptionStage::stop() {
+  tracker_.stop();
+  started_at_.reset();
+  auto_start_ = false;
+}
+
+void PerceptionStage::consume(const SensorBatch& batch, Seconds now, const std::optional<Iso3>& carried_object) {
+  builder_.consume(batch);
+  model_.link_poses(builder_.joint_positions(), links_);
+  tracker_.set_robot(links_, carried_object);
+  const auto torso = model_.link_index(params_.model.frames.torso_upper);
+  const Vec3 robot = torso ? links_[static_cast<std::size_t>(*torso)].translation() : Vec3(0.44, 0, 1.0);
+  for (const auto& p : batch.people) {
+    tracker_.set_person(Vec3(p.position.x(), p.position.y(), robot.z()));
+    const double d = (p.position - robot.head<2>()).norm();
+    const double start_d = params_.perception.start_distance;
+    const bool standing = d < params_.perception.start_standing_distance && p.velocity.norm() < 0.15 && now > 0.5;
+    if (auto_start_ && !started_at_ && (d <= start_d || standing)) start(now);
+  }
+  for (const auto& s : batch.skeletons) tracker_.add_keypoints(s, builder_.camera_pose());
+  for (const auto& c : batch.clouds) tracker_.add_cloud(c, now);
+}
+
+Scene PerceptionStage::scene(Seconds now, const std::string& source) const {
+  Scene s = builder_.scene(now, source);
+  s.hand = tracker_.scene();
+  return s;
+}
+
+}  // namespace hs

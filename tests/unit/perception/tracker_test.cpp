@@ -1,0 +1,281 @@
+#include "hs/model/chain.hpp"
+#include "hs/perception/hand_tracker.hpp"
+#include "hs/sim/depth_camera.hpp"
+#include "hs/sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace hs {
+namespace {
+
+const RobotModel& floka() {
+  static const RobotModel m = RobotModel::load_file(std::filesystem::path(HS_SOURCE_DIR) / Params{}.model.urdf);
+  return m;
+}
+
+// The robot at rest (lift 0.3) or with its right arm held out, and its link poses.
+struct RobotPose {
+  VecX q;
+  std::vector<Iso3> links;
+  Iso3 camera;
+  explicit RobotPose(bool arm_out) {
+    const RobotModel& m = floka();
+    q = m.zero_state();
+    q[*m.variable_index("zlift_joint")] = 0.3;
+    if (arm_out) {
+      const char* names[] = {"right_arm_j0", "right_arm_j3", "right_arm_j4", "right_hand_close"};
+      const double values[] = {0.9, 0.65, 1.5708, 1.0};
+      for (int i = 0; i < 4; ++i) q[*m.variable_index(names[i])] = values[i];
+    }
+    m.link_poses(q, links);
+    camera = links[static_cast<std::size_t>(m.require_link("camera_hands_optical_frame"))];
+  }
+};
+
+// A hand (palm plate, four fingers, thumb) at `palm` with the forearm coming from `elbow`, plus a torso.
+void add_hand(std::vector<RayPrimitive>& prims, const Vec3& palm, const Vec3& elbow, bool torso = true) {
+  const Vec3 x = (palm - elbow).normalized();
+  const Vec3 side = x.cross(Vec3::UnitZ()).normalized();
+  const Vec3 n = side.cross(x);
+  Iso3 pose = Iso3::Identity();
+  pose.linear().col(0) = x;
+  pose.linear().col(1) = n;
+  pose.linear().col(2) = side;
+  pose.translation() = palm;
+  prims.push_back(RayPrimitive::box(pose, Vec3(0.045, 0.014, 0.042), SurfaceLabel::kHumanHandRight));
+  for (int f = 0; f < 4; ++f) {
+    const Vec3 base = palm + x * 0.045 + side * (f - 1.5) * 0.021;
+    prims.push_back(RayPrimitive::capsule(base, base + x * 0.075 + n * 0.01, 0.009, SurfaceLabel::kHumanHandRight));
+  }
+  prims.push_back(RayPrimitive::capsule(palm - side * 0.04, palm - side * 0.04 + (x - side).normalized() * 0.06, 0.01,
+                                        SurfaceLabel::kHumanHandRight));
+  prims.push_back(RayPrimitive::capsule(elbow, palm - x * 0.07, 0.035, SurfaceLabel::kHumanArm));
+  if (torso) {
+    prims.push_back(RayPrimitive::ellipsoid(make_pose(Vec3(1.75, 0.05, 1.15)), Vec3(0.12, 0.2, 0.3), SurfaceLabel::kHumanBody));
+  }
+}
+
+struct Rig {
+  Params p;
+  DepthCamera camera;
+  HandTracker tracker;
+  RobotPose robot;
+  double t = 0.0;
+  explicit Rig(Params params = Params{}, bool arm_out = false)
+      : p(params), camera(p.sim.camera, 5), tracker(floka(), p), robot(arm_out) {
+    tracker.set_robot(robot.links, std::nullopt);
+  }
+  CloudPtr frame(const std::vector<RayPrimitive>& prims) {
+    return std::make_shared<PointCloud>(camera.render(t, "camera", robot.camera, prims, 1.0));
+  }
+  SkeletonDetection keypoint_at(const Vec3& hand, Seconds stamp) const {
+    SkeletonDetection d;
+    d.stamp = stamp;
+    d.arrival = stamp;
+    d[Keypoint::kRightHand].position = robot.camera.inverse() * hand;
+    d[Keypoint::kRightHand].confidence = 0.9f;
+    return d;
+  }
+};
+
+Vec3 min_jerk(const Vec3& a, const Vec3& b, double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  return a + (b - a) * (tau * tau * tau * (10 - 15 * tau + 6 * tau * tau));
+}
+
+// Tracks a hand reaching from 1.45 m to 0.95 m in front of the robot; returns the errors per frame.
+std::vector<double> track_reach(TrackerBackend backend, int step = 1) {
+  Params p;
+  p.perception.tracker.backend = backend;
+  Rig rig(p);
+  const Vec3 a(1.45, 0.18, 0.85), b(0.95, 0.02, 1.05), shoulder(1.72, 0.2, 1.42);
+  rig.tracker.start(0.0);
+  rig.tracker.add_keypoints(rig.keypoint_at(a, 0.0), rig.robot.camera);
+  std::vector<double> errors;
+  for (int k = 0; k <= 60; k += step) {
+    rig.t = k / 30.0;
+    const Vec3 palm = min_jerk(a, b, rig.t / 1.5);
+    std::vector<RayPrimitive> prims;
+    add_hand(prims, palm, shoulder + (palm - shoulder) * 0.5 - Vec3(0, 0, 0.12));
+    rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
+    EXPECT_EQ(rig.tracker.result().state, TrackState::kTracking) << k;
+    // the whole hand's centre: a little beyond the palm, towards the fingers
+    const Vec3 centre = palm + (palm - (shoulder + (palm - shoulder) * 0.5 - Vec3(0, 0, 0.12))).normalized() * 0.035;
+    errors.push_back((rig.tracker.result().position - centre).norm());
+
+  }
+  return errors;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(HandTracker, FollowsAHandOnAKnownPath) {
+  const auto errors = track_reach(TrackerBackend::kOrganized);
+  EXPECT_LT(median(errors), 0.03);
+  EXPECT_LT(*std::max_element(errors.begin(), errors.end()), 0.06);
+}
+
+TEST(HandTracker, PclBackendDoesTheSameSteps) {
+  const auto organized = track_reach(TrackerBackend::kOrganized);
+  const auto pcl = track_reach(TrackerBackend::kPcl, 3);  // every 3rd frame: PCL's pipeline is slow
+  EXPECT_LT(median(pcl), 0.035);
+  EXPECT_NEAR(median(pcl), median(organized), 0.015);
+}
+
+TEST(HandTracker, SelfFilterKeepsTheTrackOffTheRobotHandAndTheObject) {
+  for (bool filter_on : {true, false}) {
+    Params p;
+    if (!filter_on) {
+      p.perception.self_filter.links.clear();
+      p.perception.self_filter.filter_object = false;
+    }
+    Rig rig(p, true);
+    const RobotModel& m = floka();
+    const Iso3 hf = rig.robot.links[static_cast<std::size_t>(m.require_link("handover_frame_right"))];
+    rig.tracker.set_robot(rig.robot.links, hf);
+    // robot links and the object as the camera sees them
+    std::vector<RayPrimitive> robot;
+    for (std::size_t l = 0; l < m.links().size(); ++l)
+      for (const Shape& s : m.links()[l].collisions) {
+        const Iso3 pose = rig.robot.links[l] * s.origin;
+        if (s.type == ShapeType::kBox) robot.push_back(RayPrimitive::box(pose, 0.5 * s.size, SurfaceLabel::kRobot));
+        if (s.type == ShapeType::kSphere) robot.push_back(RayPrimitive::sphere(pose.translation(), s.size.x(), SurfaceLabel::kRobot));
+        if (s.type == ShapeType::kCylinder) {
+          const Vec3 h = pose.linear().col(2) * 0.5 * s.size.y();
+          robot.push_back(RayPrimitive::cylinder(pose.translation() - h, pose.translation() + h, s.size.x(), SurfaceLabel::kRobot));
+        }
+      }
+    const Vec3 axis = hf.linear().col(2) * 0.09;
+    robot.push_back(RayPrimitive::cylinder(hf.translation() - axis, hf.translation() + axis, 0.025, SurfaceLabel::kObject));
+    // the person's hand comes to the object's side that faces the person
+    const Vec3 target = hf.translation() + Vec3(0.08, 0.04, 0.07);
+    const Vec3 start = target + Vec3(0.4, 0.15, -0.1);
+    rig.tracker.start(0.0);
+    rig.tracker.add_keypoints(rig.keypoint_at(start, 0.0), rig.robot.camera);
+    double worst = 0;
+    for (int k = 0; k <= 75; ++k) {
+      rig.t = k / 30.0;
+      const Vec3 palm = min_jerk(start, target, rig.t / 1.6);
+      std::vector<RayPrimitive> prims = robot;
+      const Vec3 elbow = palm + Vec3(0.3, 0.05, -0.12);
+      add_hand(prims, palm, elbow);
+      rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
+      const Vec3 centre = palm + (palm - elbow).normalized() * 0.035;
+      worst = std::max(worst, (rig.tracker.result().position - centre).norm());
+    }
+    if (filter_on) {
+      EXPECT_LT(worst, 0.06) << "self-filter on: the track stays on the person's hand";
+    } else {
+      EXPECT_GT(worst, 0.06) << "without the self-filter the robot hand and the object attract the track";
+    }
+  }
+}
+
+TEST(HandTracker, RecoversAfterAnOcclusion) {
+  Rig rig;
+  const Vec3 palm(1.1, 0.05, 1.0);
+  rig.tracker.set_person(Vec3(1.75, 0.05, 1.2));
+  rig.tracker.start(0.0);
+  rig.tracker.add_keypoints(rig.keypoint_at(palm, 0.0), rig.robot.camera);
+  // a board between camera and hand for 0.6 s
+  Iso3 board = Iso3::Identity();
+  board.translation() = Vec3(0.85, 0.05, 1.12);
+  int lost_frames = 0, recovered_at = -1;
+  for (int k = 0; k < 90; ++k) {
+    rig.t = k / 30.0;
+    std::vector<RayPrimitive> prims;
+    const Vec3 hand = palm + Vec3(0, 0.04 * std::sin(rig.t * 3.0), 0);
+    const Vec3 elbow = hand + Vec3(0.3, 0.05, -0.12);
+    add_hand(prims, hand, elbow);
+    const Vec3 centre = hand + (hand - elbow).normalized() * 0.035;
+    const bool occluded = k >= 20 && k < 38;
+    if (occluded) prims.push_back(RayPrimitive::box(board, Vec3(0.01, 0.25, 0.25), SurfaceLabel::kNone));
+    rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
+    const auto& r = rig.tracker.result();
+    if (r.state != TrackState::kTracking) ++lost_frames;
+    if (k >= 38 && recovered_at < 0 && r.state == TrackState::kTracking && (r.position - centre).norm() < 0.05)
+      recovered_at = k;
+  }
+  EXPECT_GT(lost_frames, 3) << "the occluded hand must be lost, not imagined";
+  ASSERT_GE(recovered_at, 0) << "the hand must be found again";
+  EXPECT_LE(recovered_at - 38, 2 * rig.p.perception.tracker.recovery_every);
+}
+
+TEST(HandTracker, CatchUpQueueDrainsAfterADelayedInitialisation) {
+  Rig rig;
+  const Vec3 palm(1.2, 0.1, 0.95);
+  rig.tracker.start(0.0);
+  std::vector<double> latency;
+  for (int k = 0; k < 60; ++k) {
+    rig.t = k / 30.0;
+    std::vector<RayPrimitive> prims;
+    const Vec3 hand = palm + Vec3(-0.1 * rig.t, 0, 0);
+    add_hand(prims, hand, hand + Vec3(0.3, 0.05, -0.12));
+    const double arrival = rig.t + 0.02;
+    // the detector's answer about the first frame arrives 0.35 s later
+    if (k == 11) rig.tracker.add_keypoints(rig.keypoint_at(palm, 0.0), rig.robot.camera);
+    rig.tracker.add_cloud(rig.frame(prims), arrival);
+    if (rig.tracker.result().state == TrackState::kTracking) latency.push_back(rig.tracker.result().latency);
+  }
+  ASSERT_GT(latency.size(), 30u);
+  EXPECT_GT(latency.front(), 0.25) << "the first estimates are about old frames";
+  EXPECT_LT(latency.back(), 0.021) << "once caught up, only the camera's delivery latency remains";
+  // below 0.1 s within about half a second of the keypoints (thesis 8.3.2.1)
+  const auto first_fast = std::find_if(latency.begin(), latency.end(), [](double l) { return l < 0.1; });
+  EXPECT_LT(first_fast - latency.begin(), 20);
+}
+
+TEST(HandTracker, DepthOnlyInitialisationWhenNoKeypointsCome) {
+  Params p;
+  p.perception.tracker.init_timeout = 0.5;
+  Rig rig(p);
+  const Vec3 palm(1.05, 0.0, 1.0);
+  rig.tracker.set_person(Vec3(1.75, 0.05, 1.2));
+  rig.tracker.start(0.0);
+  for (int k = 0; k < 45; ++k) {
+    rig.t = k / 30.0;
+    std::vector<RayPrimitive> prims;
+    add_hand(prims, palm, palm + Vec3(0.3, 0.05, -0.12));
+    rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
+  }
+  ASSERT_EQ(rig.tracker.result().state, TrackState::kTracking);
+  const Vec3 centre = palm + (Vec3(-0.3, -0.05, 0.12)).normalized() * 0.035;
+  EXPECT_LT((rig.tracker.result().position - centre).norm(), 0.05);
+}
+
+TEST(HandTracker, BadCloudsDoNotCrash) {
+  Rig rig;
+  rig.tracker.start(0.0);
+  rig.tracker.add_keypoints(rig.keypoint_at(Vec3(1.2, 0, 1), 0.0), rig.robot.camera);
+  auto empty = std::make_shared<PointCloud>();
+  rig.tracker.add_cloud(empty, 0.1);
+  auto nan = std::make_shared<PointCloud>();
+  nan->width = 424;
+  nan->height = 240;
+  nan->points.assign(424 * 240, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  nan->stamp = 0.2;
+  for (int k = 0; k < 40; ++k) {
+    auto c = std::make_shared<PointCloud>(*nan);
+    c->stamp = 0.2 + k / 30.0;
+    rig.tracker.add_cloud(c, c->stamp);
+  }
+  EXPECT_NE(rig.tracker.result().state, TrackState::kTracking) << "nothing to track in an all-NaN cloud";
+  auto short_cloud = std::make_shared<PointCloud>(*nan);
+  short_cloud->points.resize(100);  // fewer points than width x height
+  short_cloud->stamp = 2.0;
+  rig.tracker.add_cloud(short_cloud, 2.0);
+  auto no_intrinsics = std::make_shared<PointCloud>(*nan);
+  no_intrinsics->fx = 0;
+  no_intrinsics->stamp = 2.1;
+  rig.tracker.add_cloud(no_intrinsics, 2.1);
+  rig.tracker.add_cloud(nullptr, 2.2);
+  SUCCEED();
+}
+
+}  // namespace
+}  // namespace hs
