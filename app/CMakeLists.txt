@@ -11,6 +11,8 @@ add_executable(handover-studio
   gui.cpp
   eval_common.cpp
   cmd_eval_tracking.cpp
+  cmd_eval_otp.cpp
+  cmd_predict.cpp
   progress.cpp
 )
 find_package(glfw3 REQUIRED)

@@ -54,18 +54,6 @@ Scenario apply_condition(Scenario s, const std::string& c) {
   return s;
 }
 
-JointTrajectory present_arm() {
-  JointTrajectory t;
-  t.controller = "right_arm";
-  for (int i = 0; i < 7; ++i) t.joints.push_back("right_arm_j" + std::to_string(i));
-  TrajectoryPoint p;
-  p.positions = VecX(7);
-  p.positions << 0.9, 0.0, 0.0, 0.65, 1.5708, 0.0, 0.0;
-  p.time_from_start = 3.0;
-  t.points.push_back(p);
-  return t;
-}
-
 TrialRecord run_trial(const RobotModel& model, const Params& params, const Trial& trial, int index,
                       std::vector<FrameRecord>& frames) {
   TrialRecord rec;

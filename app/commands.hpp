@@ -76,9 +76,19 @@ struct GuiArgs {
 };
 int gui(const Context& ctx, const GuiArgs& args);
 
+// predict: the OTP predictor offline on motion-capture CSV
+struct PredictArgs {
+  std::filesystem::path hands, out = "otp.csv";
+  std::string robot_pose = "0,0,0,0";
+  std::string method;  ///< empty: prediction.otp.method
+};
+extern const char* kPredictFormat;
+int predict(const Context& ctx, const PredictArgs& args);
+
 // evaluations (eval_common.hpp has their shared arguments)
 struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
+int eval_otp(const Context& ctx, const EvalArgs& args);
 
 /// The robot model of the parameters (warnings logged).
 RobotModel load_robot(const Context& ctx);

@@ -9,6 +9,18 @@
 
 namespace hs::app {
 
+JointTrajectory present_arm() {
+  JointTrajectory t;
+  t.controller = "right_arm";
+  for (int i = 0; i < 7; ++i) t.joints.push_back("right_arm_j" + std::to_string(i));
+  TrajectoryPoint p;
+  p.positions = VecX(7);
+  p.positions << 0.9, 0.0, 0.0, 0.65, 1.5708, 0.0, 0.0;
+  p.time_from_start = 3.0;
+  t.points.push_back(p);
+  return t;
+}
+
 std::vector<Scenario> select_tasks(const Context& ctx, const std::string& spec) {
   const auto files = task_scenarios(ctx.resolve("config/scenarios"));
   std::vector<Scenario> all;

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 
+#include "hs/common/commands.hpp"
 #include "hs/sim/scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -34,6 +35,11 @@ std::vector<Scenario> select_tasks(const Context& ctx, const std::string& spec);
 std::vector<PersonaChoice> select_personas(const std::string& spec);
 /// tasks x personas x trials, seeds counted up from args.seed.
 std::vector<Trial> trial_matrix(const Context& ctx, const EvalArgs& args);
+
+/// The scripted robot of the evaluations that run before the behaviour exists: when the person
+/// starts to reach, Floka holds its right arm out in front of it (3 s), so that its hand, fingers
+/// and carried object come into the camera's view near the person's hand.
+JointTrajectory present_arm();
 
 /// Creates the output folder; throws InputError when it cannot.
 void prepare_out(const std::filesystem::path& out);

@@ -114,12 +114,28 @@ int main(int argc, char** argv) {
   gui_cmd->add_option("--set", gui_set, "with --frames: NAME=VALUE parameter edit made through the panel half way");
   gui_cmd->add_flag("!--no-vsync", gargs.vsync, "do not wait for the display's refresh");
 
+  // predict
+  auto* pred_cmd = cli.add_subcommand("predict", "run the OTP predictor offline on a CSV of hand positions");
+  PredictArgs pargs;
+  std::string pred_hands, pred_out = "otp.csv";
+  pred_cmd->add_option("--hands", pred_hands, "input CSV (format below)")->required();
+  pred_cmd->add_option("--robot-pose", pargs.robot_pose, "x,y,z,yaw of the receiver")->required();
+  pred_cmd->add_option("--out", pred_out, "output CSV")->capture_default_str();
+  pred_cmd->add_option("--method", pargs.method, "integrated | current_hand | constant_velocity");
+  pred_cmd->footer(kPredictFormat);
+
   // eval-tracking
   auto* evt = cli.add_subcommand("eval-tracking", "score the hand tracker on the simulator (tasks x personas x seeds x hard cases)");
   EvalArgs evt_args;
   std::string evt_out = "out/eval-tracking", evt_conditions = "all";
   add_eval_options(evt, evt_args, evt_out);
   evt->add_option("--conditions", evt_conditions, "all | normal,hand_near_body,folded_arms,left_hand")->capture_default_str();
+
+  // eval-otp
+  auto* evo = cli.add_subcommand("eval-otp", "score the OTP prediction and its baselines on the simulator (tracker input, thesis protocol)");
+  EvalArgs evo_args;
+  std::string evo_out = "out/eval-otp";
+  add_eval_options(evo, evo_args, evo_out);
 
   // bench
   auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
@@ -182,9 +198,18 @@ int main(int argc, char** argv) {
       headless.scenario = gargs.scenario;
       return sim(ctx, headless);
     }
+    if (*pred_cmd) {
+      pargs.hands = pred_hands;
+      pargs.out = pred_out;
+      return predict(ctx, pargs);
+    }
     if (*evt) {
       evt_args.out = evt_out;
       return eval_tracking(ctx, evt_args, evt_conditions);
+    }
+    if (*evo) {
+      evo_args.out = evo_out;
+      return eval_otp(ctx, evo_args);
     }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
   } catch (const hs::InputError& e) {

@@ -6,7 +6,8 @@ Session::Session(const RobotModel& model, const Params& params, const Scenario& 
     : model_(model),
       params_(params),
       world_(std::make_unique<SimWorld>(model, params, scenario, seed)),
-      perception_(model, params) {}
+      perception_(model, params),
+      prediction_(model, params) {}
 
 void Session::tick() {
   const SensorBatch batch = world_->advance(world_->now() + tick_period());
@@ -15,10 +16,16 @@ void Session::tick() {
   const auto holder = world_->object().holder;
   if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = world_->object().pose;
   perception_.consume(batch, world_->now(), carried);
+  prediction_.consume(batch, perception_);
 }
 
 Scene Session::scene() const {
   Scene s = perception_.scene(world_->now(), world_->name());
+  s.otp = prediction_.scene();
+  // the OTP error against where the simulated person means to end the reach
+  const HumanTruth& truth = world_->human().truth();
+  if (s.otp.integrated_otp && truth.reach_start >= 0)
+    s.signals.push_back({"OTP error (integrated vs the person's planned end) [m]", (*s.otp.integrated_otp - truth.planned_otp).norm(), 0.05});
   s.param_revision = revision_;
   add_simulator_truth(*world_, s);
   // until the behaviour exists, the person's simulated phase is shown
@@ -32,6 +39,7 @@ void Session::set_params(const Params& params, int revision) {
   revision_ = revision;
   world_->update_live_params(params);
   perception_.set_params(params);
+  prediction_.set_params(params);
 }
 
 }  // namespace hs::app

@@ -8,6 +8,7 @@
 #include "hs/common/scene.hpp"
 #include "hs/sim/world.hpp"
 #include "hs/stack/perception_stage.hpp"
+#include "hs/stack/prediction_stage.hpp"
 
 #include <memory>
 
@@ -31,6 +32,7 @@ class Session {
 
   const SimWorld& world() const { return *world_; }
   const PerceptionStage& perception() const { return perception_; }
+  const PredictionStage& prediction() const { return prediction_; }
   const Params& params() const { return params_; }
   const RobotModel& model() const { return model_; }
 
@@ -39,6 +41,7 @@ class Session {
   Params params_;
   std::unique_ptr<SimWorld> world_;
   PerceptionStage perception_;
+  PredictionStage prediction_;
   int revision_ = 0;
 };
 

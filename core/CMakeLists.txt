@@ -18,11 +18,14 @@ add_library(hs_core
   src/sim/world.cpp
   src/stack/scene_builder.cpp
   src/stack/perception_stage.cpp
+  src/stack/prediction_stage.cpp
   src/perception/self_filter.cpp
   src/perception/organized.cpp
   src/perception/pcl_stepper.cpp
   src/perception/hand_tracker.cpp
   src/perception/opencv_pose_detector.cpp
+  src/prediction/otp.cpp
+  src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)
 target_include_directories(hs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -9,6 +9,8 @@ add_executable(hs_unit_tests
   unit/model/robot_model_test.cpp
   unit/model/chain_test.cpp
   unit/model/collision_test.cpp
+  unit/prediction/otp_test.cpp
+  unit/io/csv_test.cpp
 )
 target_link_libraries(hs_unit_tests PRIVATE hs::core GTest::gtest GTest::gtest_main)
 target_compile_definitions(hs_unit_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -2,6 +2,7 @@
 // messages that tell what went wrong.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <string>
@@ -59,7 +60,7 @@ TEST(Cli, ParametersPageIsCurrent) {
   while (std::fgets(buf.data(), buf.size(), f)) page += buf.data();
   std::fclose(f);
   EXPECT_NE(page.find(r.output), std::string::npos)
-      << "docs/parameters.md is stale: regenerate it with `handover-studio params list --markdown`";
+      << "docs/parameters.md is stale: regenerate it with scripts/gen_param_docs.sh";
 }
 
 TEST(Cli, ParamsShowMarksChangedValues) {
@@ -202,4 +203,87 @@ TEST(Cli, EvalTrackingBadInput) {
   EXPECT_EQ(run("eval-tracking --tasks x").status, 2);
 }
 
+// A recorded reach as a motion-capture file: rest, a minimum-jerk reach towards the robot, rest.
+std::string write_hands(const std::string& name, const std::string& extra_header = "",
+                        const std::string& extra_row = "") {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fprintf(f, "t,hand_x,hand_y,hand_z%s\n", extra_header.c_str());
+  for (int k = 0; k <= 100; ++k) {
+    const double t = k / 30.0, tau = std::clamp((t - 1.0) / 1.2, 0.0, 1.0);
+    const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+    std::fprintf(f, "%.4f,%.5f,%.5f,%.5f%s\n", t, 1.6 - 0.6 * s, 0.15 - 0.05 * s, 0.85 + 0.2 * s, extra_row.c_str());
+  }
+  std::fclose(f);
+  return path;
+}
+
+TEST(Cli, PredictWritesOneRowPerInputRow) {
+  const std::string in = write_hands("hands.csv", ",torso_x,torso_y,torso_z", ",1.85,0.0,1.3");
+  const std::string out = ::testing::TempDir() + "/otp.csv";
+  const Outcome r = run("predict --hands " + in + " --robot-pose 0.44,0,0,0 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("reach onset"), std::string::npos) << r.output;
+  const std::string text = read_file(out);
+  EXPECT_EQ(text.rfind("t,stage,static_x,static_y,static_z,dynamic_x,dynamic_y,dynamic_z,integrated_x,integrated_y,"
+                       "integrated_z,t_end\n", 0), 0u) << text.substr(0, 200);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 102);  // header + 101 rows
+  EXPECT_NE(text.find(",locked,"), std::string::npos);
+  EXPECT_NE(text.find(",none,,,"), std::string::npos) << "empty fields before the onset";
+  // the last row: the integrated OTP is on the hand's end point
+  const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+  double t, sx, sy, sz, dx, dy, dz, ix, iy, iz;
+  char stage[16];
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%15[a-z],%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, stage, &sx, &sy, &sz, &dx, &dy,
+                        &dz, &ix, &iy, &iz), 11) << last;
+  EXPECT_NEAR(ix, 1.0, 0.01);
+  EXPECT_NEAR(iz, 1.05, 0.01);
+}
+
+TEST(Cli, PredictBadInputNamesTheLine) {
+  const std::string out = ::testing::TempDir() + "/otp_bad.csv";
+  const auto write = [](const std::string& name, const std::string& text) {
+    const std::string path = ::testing::TempDir() + "/" + name;
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    return path;
+  };
+  struct Case {
+    std::string text, expect;
+  };
+  for (const Case& c : {Case{"t,hand_x,hand_y\n0,1,2\n", ":1: missing column 'hand_z'"},
+                        Case{"t,hand_x,hand_y,hand_z\n0,1,2,3\n0.1,1,x2,3\n", ":3: column 'hand_y': 'x2' is not a number"},
+                        Case{"t,hand_x,hand_y,hand_z\n0,1,2,3\n0.2,1,2,3\n0.1,1,2,3\n", ":4: time does not increase"}}) {
+    const std::string in = write("bad_hands.csv", c.text);
+    const Outcome r = run("predict --hands " + in + " --robot-pose 0,0,0,0 --out " + out);
+    EXPECT_EQ(r.status, 2) << c.text << r.output;
+    EXPECT_NE(r.output.find("bad_hands.csv" + c.expect), std::string::npos) << r.output;
+  }
+  const std::string good = write_hands("hands_ok.csv");
+  const Outcome pose = run("predict --hands " + good + " --robot-pose 0,0,zero,0 --out " + out);
+  EXPECT_EQ(pose.status, 2);
+  EXPECT_NE(pose.output.find("--robot-pose"), std::string::npos) << pose.output;
+  EXPECT_EQ(run("predict --hands " + good + " --robot-pose 0,0,0 --out " + out).status, 2);
+  EXPECT_EQ(run("predict --hands /nonexistent.csv --robot-pose 0,0,0,0 --out " + out).status, 2);
+  EXPECT_EQ(run("predict --hands " + good + " --robot-pose 0,0,0,0 --method psychic --out " + out).status, 2);
+  const Outcome help = run("predict --help");
+  EXPECT_NE(help.output.find("wrist_x,wrist_y,wrist_z"), std::string::npos) << "the format is in --help";
+}
+
+TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
+  const std::string out = ::testing::TempDir() + "/hs_eval_otp";
+  const Outcome r = run("eval-otp --tasks 3 --persona naive --trials 2 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = read_file(out + "/summary.json");
+  for (const char* key : {"\"reaches\"", "\"coarse_box_fraction\"", "\"fine_box_fraction_at_75\"", "\"error_m_at_25\"",
+                          "\"error_m_at_50\"", "\"error_m_at_75\"", "\"current_error_m_at_50\"",
+                          "\"constvel_error_m_at_75\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  EXPECT_NE(summary.find("\"trials\": 2"), std::string::npos) << summary;
+  EXPECT_FALSE(read_file(out + "/otp.png").empty());
+  EXPECT_NE(read_file(out + "/steps.csv").find("trial,t,tau,stage"), std::string::npos);
+}
+
 }  // namespace
+

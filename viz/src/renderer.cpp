@@ -1,6 +1,7 @@
 #include "hs/viz/renderer.hpp"
 
 #include "hs/viz/gl.hpp"
+#include "hs/viz/palette.hpp"
 
 #include <stb_easy_font.h>
 
@@ -17,6 +18,8 @@ namespace {
 using Mat4f = Eigen::Matrix4f;
 using V3f = Eigen::Vector3f;
 using V4f = Eigen::Vector4f;
+
+V4f v4(const Colour& c) { return {c.r, c.g, c.b, c.a}; }
 
 const char* kLitVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
@@ -629,27 +632,27 @@ void Renderer::render(const Scene& scene, const CameraView& view, int width, int
   // hand track, OTPs, traces, wrenches, gaze
   const SceneHandTrack& h = scene.hand;
   if (h.state != TrackState::kOff) {
-    if (h.init_position) r.sphere_at(*h.init_position, 0.022, V4f(0.95f, 0.15f, 0.15f, 1.0f));
+    if (h.init_position) r.sphere_at(*h.init_position, 0.022, v4(colours::kHandInit));
     if (h.state == TrackState::kTracking || h.state == TrackState::kRecovering)
-      r.sphere_at(h.position, 0.028, V4f(0.15f, 0.95f, 0.25f, 1.0f));
-    r.polyline(h.history, 0.004, V4f(0.55f, 0.95f, 0.55f, 0.9f));
+      r.sphere_at(h.position, 0.028, v4(colours::kHandCurrent));
+    r.polyline(h.history, 0.004, v4(colours::kHandPath));
   }
-  if (scene.otp.static_otp) r.sphere_at(*scene.otp.static_otp, 0.03, V4f(0.95f, 0.1f, 0.95f, 1.0f));
-  for (const Vec3& p : scene.otp.dynamic_history) r.sphere_at(p, 0.009, V4f(1.0f, 0.55f, 0.55f, 0.7f));
-  if (scene.otp.dynamic_otp) r.sphere_at(*scene.otp.dynamic_otp, 0.03, V4f(1.0f, 0.5f, 0.5f, 1.0f));
-  if (scene.otp.integrated_otp) r.sphere_at(*scene.otp.integrated_otp, 0.034, V4f(0.2f, 0.4f, 1.0f, 1.0f));
-  r.polyline(scene.bt_trace, 0.006, V4f(1.0f, 0.6f, 0.1f, 1.0f));
-  r.polyline(scene.at_trace, 0.006, V4f(0.1f, 0.9f, 0.9f, 1.0f));
+  if (scene.otp.static_otp) r.sphere_at(*scene.otp.static_otp, 0.03, v4(colours::kOtpStatic));
+  for (const Vec3& p : scene.otp.dynamic_history) r.sphere_at(p, 0.009, v4(colours::kOtpDynamic.with_alpha(0.7f)));
+  if (scene.otp.dynamic_otp) r.sphere_at(*scene.otp.dynamic_otp, 0.03, v4(colours::kOtpDynamic));
+  if (scene.otp.integrated_otp) r.sphere_at(*scene.otp.integrated_otp, 0.034, v4(colours::kOtpIntegrated));
+  r.polyline(scene.bt_trace, 0.006, v4(colours::kBaseTrajectory));
+  r.polyline(scene.at_trace, 0.006, v4(colours::kAdaptiveTrajectory));
   if (scene.reach_goal) r.draw(r.cube, scaled(make_pose(*scene.reach_goal), Vec3::Constant(0.03)), V4f(1, 1, 1, 1));
   if (o.show_wrenches) {
     for (const SceneWrench& w : scene.wrenches) {
       if (!w.valid) continue;
-      r.arrow(w.origin, w.force * o.force_scale, 0.006, V4f(1.0f, 0.88f, 0.1f, 1.0f));
-      r.arrow(w.origin, w.torque * o.torque_scale, 0.005, V4f(0.95f, 0.2f, 0.2f, 1.0f));
+      r.arrow(w.origin, w.force * o.force_scale, 0.006, v4(colours::kForce));
+      r.arrow(w.origin, w.torque * o.torque_scale, 0.005, v4(colours::kTorque));
     }
   }
   if (scene.robot_gaze_origin && scene.robot_gaze_target)
-    r.rod(*scene.robot_gaze_origin, *scene.robot_gaze_target, 0.003, V4f(0.2f, 0.9f, 1.0f, 0.8f));
+    r.rod(*scene.robot_gaze_origin, *scene.robot_gaze_target, 0.003, v4(colours::kRobotGaze));
   if (scene.person.face) r.rod(*scene.person.face, *scene.person.face + 1.0 * scene.person.gaze, 0.003, V4f(1, 1, 1, 0.7f));
 
   // the object (translucent, last of the solids)

@@ -71,6 +71,10 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
   // the person's torso for the recovery midpoint
   const auto& torso = d[Keypoint::kTorso];
   if (torso.confidence > 0 && torso.position.z() > 0) person_ = camera_pose * torso.position;
+  for (int k = 0; k < 2; ++k) {
+    const auto& sh = d[k == 0 ? Keypoint::kRightShoulder : Keypoint::kLeftShoulder];
+    if (sh.confidence > 0 && sh.position.z() > 0) shoulder_[static_cast<std::size_t>(k)] = {d.stamp, camera_pose * sh.position};
+  }
   const bool waiting = result_.state == TrackState::kInitializing;
   const bool lost = result_.state == TrackState::kLost || result_.state == TrackState::kRecovering;
   if (!waiting && !lost) {
@@ -174,6 +178,13 @@ void HandTracker::restart_from(const Vec3& position, Seconds stamp, Side side) {
   catchup_budget_ = 0;
 }
 
+bool HandTracker::within_arm_reach(const Vec3& position, Seconds stamp) const {
+  const HandTrackerParams& p = params_.perception.tracker;
+  const auto& sh = shoulder_[static_cast<std::size_t>(result_.hand)];
+  if (!sh || std::abs(stamp - sh->first) > p.shoulder_max_age) return true;  // nothing to test against
+  return (position - sh->second).norm() <= p.max_arm_reach;
+}
+
 void HandTracker::add_cloud(const CloudPtr& cloud, Seconds now) {
   if (!cloud || result_.state == TrackState::kOff) return;
   const HandTrackerParams& p = params_.perception.tracker;
@@ -268,6 +279,7 @@ bool HandTracker::recover(const PointCloud& cloud, Seconds now) {
     // hand-like: many boundary points (fingers, a limb's end); a close torso has few
     const double share = static_cast<double>(s.boundary_points) / static_cast<double>(s.crop_points);
     if (share < p.min_boundary_share) continue;
+    if (!within_arm_reach(s.position, cloud.stamp)) continue;
     accept(s.position, s.boundary_points, cloud, now, true);
     result_.init_position = s.position;
     return true;
@@ -287,7 +299,8 @@ void HandTracker::process(const CloudPtr& cloud, Seconds now) {
     // the stepper works on the visible surface: seed it there
     const Vec3 ray = (seed - cloud->camera_pose.translation()).normalized();
     const TrackStep s = stepper_->step(*cloud, filter_, seed - ray * p.view_offset, p, person_);
-    const bool plausible = s.ok && (s.position + ray * p.view_offset - result_.position).norm() / dt <= p.max_speed;
+    const bool plausible = s.ok && (s.position + ray * p.view_offset - result_.position).norm() / dt <= p.max_speed &&
+                           within_arm_reach(s.position + ray * p.view_offset, cloud->stamp);
     if (plausible) {
       accept(s.position, s.boundary_points, *cloud, now, false);
     } else {

@@ -139,7 +139,7 @@ TEST(ParamsYaml, DefaultConfigFileHoldsEveryParameterAtItsDefault) {
   }
   EXPECT_EQ(text, "# handover-studio parameters (see `handover-studio params list` for every entry)\n" +
                       params_to_yaml(Params{}, reg))
-      << "config/default.yaml is stale: run `handover-studio params save config/default.yaml`";
+      << "config/default.yaml is stale: regenerate it with scripts/gen_param_docs.sh";
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "hs/params/model.hpp"
 #include "hs/params/perception.hpp"
+#include "hs/params/prediction.hpp"
 #include "hs/params/sim.hpp"
 
 namespace hs {
@@ -13,6 +14,7 @@ struct Params {
   ObjectParams object;
   SimParams sim;
   PerceptionParams perception;
+  PredictionParams prediction;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -20,6 +22,7 @@ struct Params {
     v.group("object", s.object);
     v.group("sim", s.sim);
     v.group("perception", s.perception);
+    v.group("prediction", s.prediction);
   }
 };
 

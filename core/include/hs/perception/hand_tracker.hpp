@@ -85,6 +85,9 @@ class HandTracker {
   const HandTrackResult& result() const { return result_; }
   /// The track as the Scene shows it (with the recent path).
   SceneHandTrack scene() const;
+  /// (capture stamp, position) of the recently tracked frames, oldest first; rewritten when the
+  /// track restarts from the keypoints.
+  const std::deque<std::pair<Seconds, Vec3>>& track_history() const { return track_history_; }
   /// Wall time of the last processed frame [ms].
   double last_step_ms() const { return last_step_ms_; }
 
@@ -94,6 +97,8 @@ class HandTracker {
   void accept(const Vec3& surface, int boundary, const PointCloud& cloud, Seconds now, bool fresh);
   /// Restarts the track at `position` as it was at `stamp`, re-tracking the frames kept since.
   void restart_from(const Vec3& position, Seconds stamp, Side side);
+  /// False when a hand estimate is farther from its shoulder (keypoints) than an arm reaches.
+  bool within_arm_reach(const Vec3& position, Seconds stamp) const;
   /// Where the track was at `stamp` (interpolated), if it was tracking then.
   std::optional<Vec3> position_at(Seconds stamp) const;
 
@@ -105,6 +110,7 @@ class HandTracker {
   int torso_link_ = -1;
   Vec3 robot_torso_ = Vec3(0.44, 0, 1.0);
   std::optional<Vec3> person_;
+  std::array<std::optional<std::pair<Seconds, Vec3>>, 2> shoulder_;  // (capture stamp, base frame) per side
   HandTrackResult result_;
   Seconds start_time_ = 0;
   std::deque<CloudPtr> queue_;

@@ -28,6 +28,8 @@ class PerceptionStage {
   /// The Scene of the sensors plus the hand track.
   Scene scene(Seconds now, const std::string& source) const;
   std::optional<Seconds> started_at() const { return started_at_; }
+  /// Where the person stands (laser track, floor plane of the base frame), once seen.
+  std::optional<Eigen::Vector2d> person() const { return person_; }
 
  private:
   const RobotModel& model_;
@@ -36,6 +38,7 @@ class PerceptionStage {
   HandTracker tracker_;
   bool auto_start_ = true;
   std::optional<Seconds> started_at_;
+  std::optional<Eigen::Vector2d> person_;
   std::vector<Iso3> links_;
 };
 

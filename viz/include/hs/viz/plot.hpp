@@ -6,6 +6,7 @@
 #pragma once
 
 #include "hs/viz/image.hpp"
+#include "hs/viz/palette.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +21,12 @@ struct Rgba {
   std::uint8_t r = 0, g = 0, b = 0, a = 255;
   friend bool operator==(const Rgba&, const Rgba&) = default;
 };
+
+/// A palette colour (0..1 floats) as plot colour.
+inline Rgba to_rgba(const Colour& c) {
+  const auto q = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+  return {q(c.r), q(c.g), q(c.b), q(c.a)};
+}
 
 /// A categorical colour cycle (matplotlib's ten "tab10" colours); any index, wraps around.
 Rgba palette(int i);

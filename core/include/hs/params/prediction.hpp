@@ -1,0 +1,105 @@
+// Parameters of the OTP prediction (core/prediction, HANDOVER.md §6, thesis 8.3.3).
+#pragma once
+
+#include "hs/params/field.hpp"
+
+namespace hs {
+
+enum class OtpMethod { kIntegrated, kCurrentHand, kConstantVelocity };
+inline constexpr std::string_view kOtpMethodNames[] = {"integrated", "current_hand", "constant_velocity"};
+
+/// What the static OTP's distance (eq 8.2) is a share of: the hand's distance from the receiver
+/// (the thesis), or the torso's (the same where the hand rests at the body, but not misled by a hand
+/// that is already held out, e.g. carrying the object in front).
+enum class OtpDistanceFrom { kHand, kTorso };
+inline constexpr std::string_view kOtpDistanceFromNames[] = {"hand", "torso"};
+
+struct OtpParams {
+  OtpMethod method = OtpMethod::kIntegrated;  // the predictor, or one of the two baselines
+  // static OTP (eq 8.2)
+  double wrist_weight = 0.9;       // [1] height = w * wrist height + (1 - w) * torso height
+  double distance_factor = 0.5;    // [1] distance = f * hand (or torso) distance from the robot
+  OtpDistanceFrom distance_from = OtpDistanceFrom::kTorso;
+  double lateral_share = 0.5;      // [1] offset moved this share of the wrist's side offset from the torso (0: eq 8.2)
+  // dynamic OTP (eqs 8.3-8.8)
+  double default_duration = 1.24;  // [s] reach duration until the end-time updates
+  double min_tau = 0.12;           // [1] no dynamic prediction before this share of the reach
+  double max_extent = 1.2;         // [m] a predicted reach longer than this is not believed
+  int window = 7;                  // [samples] local fit for speed and acceleration
+  bool update_at_speed_peak = true;         // eq 8.4
+  bool update_at_acceleration_peaks = true;  // eqs 8.6, 8.7 (with + t0)
+  bool refit_onset = true;         // with two extrema seen: t0 and tf from both (not only from the onset)
+  bool model_fit = true;           // refine start and end time by fitting the whole model to the reach so far
+  double model_fit_after = 0.25;   // [s] after the onset
+  double extremum_drop = 0.04;     // [1] a peak is taken once the signal fell this share below it
+  // reach onset
+  double onset_speed = 0.15;       // [m/s] speed (towards the robot) that marks a reach
+  double onset_rest_speed = 0.08;  // [m/s] the onset is dated back to the last time below this
+  int onset_samples = 3;           // samples above onset_speed in a row
+  double onset_search = 0.25;      // [s] the start is fitted within this much around its first estimate
+  double onset_min_rise = 0.04;    // [m] and the hand moved at least this far towards the robot
+  // integrated OTP (eqs 8.9, 8.10)
+  double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
+  double lock_distance = 0.06;     // [m] once the integrated OTP is this close to the hand, it locks to the hand
+  double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
+  double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v(s.method, {.name = "method", .live = true, .doc = "predictor or baseline", .choices = kOtpMethodNames});
+    v(s.wrist_weight, {.name = "wrist_weight", .unit = "1", .min = 0, .max = 1, .live = true,
+                       .doc = "static OTP height: weight of the wrist height (eq 8.2)"});
+    v(s.distance_factor, {.name = "distance_factor", .unit = "1", .min = 0, .max = 1, .live = true,
+                          .doc = "static OTP distance: share of the hand's distance (eq 8.2)"});
+    v(s.distance_from, {.name = "distance_from", .live = true,
+                        .doc = "static OTP distance as a share of the hand's (thesis) or the torso's distance",
+                        .choices = kOtpDistanceFromNames});
+    v(s.lateral_share, {.name = "lateral_share", .unit = "1", .min = 0, .max = 1, .live = true,
+                        .doc = "static OTP offset: share of the wrist's offset from the torso kept (0: eq 8.2)"});
+    v(s.default_duration, {.name = "default_duration", .unit = "s", .min = 0.2, .max = 5, .live = true,
+                           .doc = "reach duration before the end-time updates"});
+    v(s.min_tau, {.name = "min_tau", .unit = "1", .min = 0.01, .max = 0.9, .live = true,
+                  .doc = "no dynamic prediction before this share of the reach"});
+    v(s.max_extent, {.name = "max_extent", .unit = "m", .min = 0.1, .max = 5, .live = true,
+                     .doc = "longest believable predicted reach"});
+    v(s.window, {.name = "window", .min = 3, .max = 31, .live = true, .doc = "samples of the local speed/acceleration fit"});
+    v(s.update_at_speed_peak, {.name = "update_at_speed_peak", .live = true, .doc = "end-time update at the speed peak (eq 8.4)"});
+    v(s.update_at_acceleration_peaks, {.name = "update_at_acceleration_peaks", .live = true,
+                                       .doc = "end-time updates at the acceleration extrema (eq 8.7)"});
+    v(s.refit_onset, {.name = "refit_onset", .live = true, .doc = "with two extrema seen, t0 and tf from both"});
+    v(s.model_fit, {.name = "model_fit", .live = true,
+                    .doc = "refine start and end time by a least-squares fit of the minimum-jerk model"});
+    v(s.model_fit_after, {.name = "model_fit_after", .unit = "s", .min = 0, .max = 3, .live = true,
+                          .doc = "the model fit starts this long after the onset"});
+    v(s.extremum_drop, {.name = "extremum_drop", .unit = "1", .min = 0, .max = 0.5, .live = true,
+                        .doc = "a peak is taken once the signal fell this share below it"});
+    v(s.onset_speed, {.name = "onset_speed", .unit = "m/s", .min = 0.02, .max = 3, .live = true,
+                      .doc = "hand speed towards the robot that marks a reach"});
+    v(s.onset_rest_speed, {.name = "onset_rest_speed", .unit = "m/s", .min = 0, .max = 1, .live = true,
+                           .doc = "the onset is dated back to the last time below this speed"});
+    v(s.onset_search, {.name = "onset_search", .unit = "s", .min = 0, .max = 1, .live = true,
+                       .doc = "reach start fitted within this much around its first estimate"});
+    v(s.onset_samples, {.name = "onset_samples", .min = 1, .max = 30, .live = true, .doc = "samples above onset_speed in a row"});
+    v(s.onset_min_rise, {.name = "onset_min_rise", .unit = "m", .min = 0, .max = 0.5, .live = true,
+                         .doc = "minimum hand travel towards the robot for an onset"});
+    v(s.usable_after, {.name = "usable_after", .unit = "s", .min = 0, .max = 3, .live = true,
+                       .doc = "t_s - t_0: the integrated OTP stays static before (eq 8.10)"});
+    v(s.lock_distance, {.name = "lock_distance", .unit = "m", .min = 0, .max = 0.5, .live = true,
+                        .doc = "integrated OTP locks to the hand this close to it"});
+    v(s.lock_min_tau, {.name = "lock_min_tau", .unit = "1", .min = 0, .max = 2, .live = true,
+                       .doc = "the closeness lock waits for this share of the reach"});
+    v(s.lock_tau, {.name = "lock_tau", .unit = "1", .min = 0.3, .max = 2, .live = true,
+                   .doc = "and locks at the latest at this share of the reach"});
+  }
+};
+
+struct PredictionParams {
+  OtpParams otp;
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.group("otp", s.otp);
+  }
+};
+
+}  // namespace hs

@@ -1,0 +1,89 @@
+// Object-transfer-point prediction (HANDOVER.md §6, thesis 8.3.3).
+//
+//   static OTP      once, at the reach onset, from the hand, wrist and torso relative to the robot:
+//                   height = 0.65 wrist + 0.35 torso, distance = 0.4 hand distance (or, by
+//                   default, 0.4 torso distance: see OtpDistanceFrom),
+//                   offset = hand offset + (torso offset - wrist offset)                 (eq 8.2)
+//   dynamic OTP     minimum jerk (Flash & Hogan) from the onset h0 at t0 and the hand h_c at t:
+//                   OTP_d = (h_c - h0) / (10 tau^3 - 15 tau^4 + 6 tau^5) + h0,
+//                   tau = (t - t0) / (tf - t0)                                      (eqs 8.3, 8.8)
+//                   with tf = t0 + 1.24 s until the end-time updates: at the acceleration peak
+//                   tf = t0 + (t - t0) / 0.2113, at the speed peak tf = t0 + 2 (t - t0), at the
+//                   deceleration peak tf = t0 + (t - t0) / 0.7887          (eqs 8.4, 8.6, 8.7 with + t0)
+//   integrated OTP  W OTP_d + (1 - W) OTP_s, W = (t - ts) / (tf - ts) in [0, 1]          (eqs 8.9, 8.10)
+//                   in three stages: fixed at the static OTP until ts, blended, then locked to the
+//                   hand once the two are close (or late in the reach)
+//
+// Two baselines behind the same interface: the current hand position (purely reactive) and
+// constant-velocity extrapolation to the nominal end time.
+#pragma once
+
+#include "hs/common/scene.hpp"
+#include "hs/params/prediction.hpp"
+
+#include <deque>
+#include <memory>
+#include <optional>
+
+namespace hs {
+
+/// Where the receiver stands: a point on the robot (its torso, on the floor) and the direction it
+/// faces. The static OTP's distance, offset and height are measured in this frame.
+struct ReceiverFrame {
+  Vec3 origin = Vec3::Zero();
+  double yaw = 0.0;  ///< facing direction in the world's x-y plane
+
+  Vec3 forward() const { return {std::cos(yaw), std::sin(yaw), 0.0}; }
+  Vec3 left() const { return {-std::sin(yaw), std::cos(yaw), 0.0}; }
+};
+
+struct OtpPrediction {
+  Seconds t = 0;
+  OtpStage stage = OtpStage::kNone;
+  bool reaching = false;              ///< a reach onset has been seen
+  std::optional<Seconds> onset_time;  ///< t0
+  std::optional<Vec3> onset_point;    ///< h0
+  std::optional<Vec3> static_otp, dynamic_otp, integrated_otp;
+  std::optional<Seconds> t_end;       ///< predicted end of the reach, tf
+  double confidence = 0.0;            ///< 0..1
+  int end_time_updates = 0;           ///< which updates happened (bits: 1 acc peak, 2 speed peak, 4 dec peak)
+  /// The prediction a consumer should use: the integrated OTP (or the baseline's).
+  std::optional<Vec3> best() const { return integrated_otp; }
+};
+
+class OtpPredictor {
+ public:
+  virtual ~OtpPredictor() = default;
+  virtual std::string name() const = 0;
+  /// Forget the current reach (a new handover).
+  virtual void reset() = 0;
+  virtual void set_receiver(const ReceiverFrame& receiver) = 0;
+  /// The giver's wrist and torso as seen at time t (e.g. keypoints, stamped with their capture), for
+  /// the static OTP; a missing one keeps the last seen.
+  virtual void set_body(Seconds t, const std::optional<Vec3>& wrist, const std::optional<Vec3>& torso) = 0;
+  /// The giver's body velocity (walking), so that the reach onset is judged relative to the body.
+  virtual void set_body_velocity(const Vec3& velocity) = 0;
+  /// The handover begins now (the behaviour's trigger, before the reach): from here on the
+  /// integrated OTP is the static OTP of the current posture until the reach onset fixes it.
+  /// Without this call there is no prediction before the onset.
+  virtual void initiate(Seconds t) = 0;
+  /// A hand position at time t (times increase; gaps are fine).
+  virtual OtpPrediction update(Seconds t, const Vec3& hand) = 0;
+  virtual void set_params(const OtpParams& params) = 0;
+};
+
+/// The predictor of `params.method`.
+std::unique_ptr<OtpPredictor> make_otp_predictor(const OtpParams& params);
+std::unique_ptr<OtpPredictor> make_otp_predictor(OtpMethod method, const OtpParams& params);
+
+/// The static OTP of eq 8.2 from hand, wrist and torso (world frame) for this receiver.
+Vec3 static_otp(const ReceiverFrame& receiver, const Vec3& hand, const Vec3& wrist, const Vec3& torso,
+                const OtpParams& params);
+
+/// s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, the minimum-jerk profile (eq 8.3).
+inline double min_jerk_profile(double tau) { return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau)); }
+
+/// The SceneOtp of a prediction (with the recent dynamic history the renderer shows).
+SceneOtp to_scene(const OtpPrediction& p, const std::deque<Vec3>& dynamic_history);
+
+}  // namespace hs

@@ -1,0 +1,80 @@
+#include "hs/stack/prediction_stage.hpp"
+
+namespace hs {
+
+namespace {
+constexpr std::size_t kDynamicHistory = 45;  // dynamic OTPs the scene shows (1.5 s at 30 Hz)
+constexpr float kMinKeypointConfidence = 0.3f;
+}  // namespace
+
+PredictionStage::PredictionStage(const RobotModel& model, const Params& params)
+    : PredictionStage(model, params, params.prediction.otp.method) {}
+
+PredictionStage::PredictionStage(const RobotModel& model, const Params& params, OtpMethod method)
+    : model_(model), params_(params), method_(method), predictor_(make_otp_predictor(method, params.prediction.otp)) {}
+
+void PredictionStage::set_params(const Params& params) {
+  params_ = params;
+  predictor_->set_params(params.prediction.otp);
+}
+
+void PredictionStage::begin(Seconds now, const PerceptionStage& perception) {
+  predictor_->reset();
+  started_ = now;
+  fed_ = now - 1e-6;
+  initiated_ = false;
+  latest_ = {};
+  history_.clear();
+  dynamic_history_.clear();
+  // the receiver: the robot's torso on the floor, facing the person (the robot-human axis of eq 8.2;
+  // the base's x axis while nobody is tracked)
+  std::vector<Iso3> links;
+  model_.link_poses(perception.scene_builder().joint_positions(), links);
+  const auto torso = model_.link_index(params_.model.frames.torso_upper);
+  Vec3 origin = torso ? Vec3(links[static_cast<std::size_t>(*torso)].translation()) : Vec3::Zero();
+  origin.z() = 0.0;
+  double yaw = 0.0;
+  if (const auto person = perception.person()) yaw = std::atan2(person->y() - origin.y(), person->x() - origin.x());
+  receiver_ = {origin, yaw};
+  predictor_->set_receiver(receiver_);
+}
+
+void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& perception) {
+  const auto started = perception.started_at();
+  if (!started) {
+    started_.reset();
+    return;
+  }
+  if (!started_ || *started_ != *started) begin(*started, perception);
+  const HandTracker& tracker = perception.tracker();
+  const Side side = tracker.result().hand;
+
+  // the giver's body from the keypoints (base frame), for the static OTP
+  for (const auto& s : batch.skeletons) {
+    const Iso3 camera = perception.scene_builder().camera_pose();
+    const auto& wrist = s[side == Side::kRight ? Keypoint::kRightWrist : Keypoint::kLeftWrist];
+    const auto& torso = s[Keypoint::kTorso];
+    predictor_->set_body(s.stamp, wrist.confidence >= kMinKeypointConfidence ? std::optional<Vec3>(camera * wrist.position) : std::nullopt,
+                         torso.confidence >= kMinKeypointConfidence ? std::optional<Vec3>(camera * torso.position) : std::nullopt);
+  }
+  for (const auto& p : batch.people) predictor_->set_body_velocity(Vec3(p.velocity.x(), p.velocity.y(), 0.0));
+
+  for (const auto& [stamp, position] : tracker.track_history()) {
+    if (stamp <= fed_) continue;
+    fed_ = stamp;
+    if (!initiated_) {
+      predictor_->initiate(stamp);
+      initiated_ = true;
+    }
+    latest_ = predictor_->update(stamp, position);
+    history_.push_back(latest_);
+    if (latest_.dynamic_otp) {
+      dynamic_history_.push_back(*latest_.dynamic_otp);
+      while (dynamic_history_.size() > kDynamicHistory) dynamic_history_.pop_front();
+    }
+  }
+}
+
+SceneOtp PredictionStage::scene() const { return to_scene(latest_, dynamic_history_); }
+
+}  // namespace hs

@@ -1,0 +1,201 @@
+#include "hs/prediction/otp.hpp"
+
+#include "hs/common/rng.hpp"
+
+#include <gtest/gtest.h>
+
+namespace hs {
+namespace {
+
+// An ideal minimum-jerk reach from a towards b, starting at t0 after rest, sampled at `rate`.
+struct IdealReach {
+  Vec3 a{1.55, 0.15, 0.85}, b{0.95, 0.05, 1.05};
+  double t0 = 1.0, duration = 1.24, rate = 30.0;
+  Vec3 at(double t) const {
+    const double tau = std::clamp((t - t0) / duration, 0.0, 1.0);
+    return a + (b - a) * min_jerk_profile(tau);
+  }
+};
+
+ReceiverFrame robot() { return {Vec3(0.44, 0.0, 0.0), 0.0}; }
+
+OtpParams ideal_params(const IdealReach& r) {
+  OtpParams p;
+  p.default_duration = r.duration;
+  p.update_at_speed_peak = false;
+  p.update_at_acceleration_peaks = false;
+  return p;
+}
+
+TEST(OtpPrediction, StaticOtpFollowsEquation82) {
+  const ReceiverFrame r = robot();
+  OtpParams p;
+  p.distance_from = OtpDistanceFrom::kHand;  // the thesis's form and constants
+  p.wrist_weight = 0.65;
+  p.distance_factor = 0.4;
+  p.lateral_share = 0.0;
+  const Vec3 hand(1.6, 0.2, 0.9), wrist(1.62, 0.22, 0.95), torso(1.75, 0.05, 1.25);
+  const Vec3 s = static_otp(r, hand, wrist, torso, p);
+  EXPECT_NEAR(s.z(), 0.65 * 0.95 + 0.35 * 1.25, 1e-12);
+  EXPECT_NEAR(s.x() - 0.44, 0.4 * (1.6 - 0.44), 1e-12);
+  EXPECT_NEAR(s.y(), 0.2 + (0.05 - 0.22), 1e-12);
+  // from the torso's distance: a hand already held out does not pull the OTP towards the robot
+  p.distance_from = OtpDistanceFrom::kTorso;
+  EXPECT_NEAR(static_otp(r, hand, wrist, torso, p).x() - 0.44, 0.4 * (1.75 - 0.44), 1e-12);
+  EXPECT_NEAR(static_otp(r, Vec3(1.2, 0.2, 0.9), wrist, torso, p).x() - 0.44, 0.4 * (1.75 - 0.44), 1e-12);
+  // the receiver may stand anywhere, facing anywhere
+  const ReceiverFrame turned{Vec3(2.0, -1.0, 0.0), kPi / 2};  // facing +y
+  const Vec3 h2 = turned.origin + Vec3(-0.2, 1.16, 0.9), w2 = turned.origin + Vec3(-0.22, 1.18, 0.95),
+             t2 = turned.origin + Vec3(-0.05, 1.31, 1.25);
+  p.distance_from = OtpDistanceFrom::kHand;
+  const Vec3 s2 = static_otp(turned, h2, w2, t2, p);
+  EXPECT_NEAR((s2 - turned.origin).dot(turned.forward()), 0.4 * 1.16, 1e-12);
+}
+
+TEST(OtpPrediction, RecoversTheEndPointOfAnIdealReachWithinAMillimetre) {
+  const IdealReach r;
+  auto pred = make_otp_predictor(OtpMethod::kIntegrated, ideal_params(r));
+  pred->set_receiver(robot());
+  int checked = 0;
+  for (int k = 0; k <= 90; ++k) {
+    const double t = k / r.rate;
+    const OtpPrediction o = pred->update(t, r.at(t));
+    const double tau = (t - r.t0) / r.duration;
+    if (tau >= 0.5 && tau <= 1.0 && o.dynamic_otp) {
+      EXPECT_LT((*o.dynamic_otp - r.b).norm(), 1e-3) << "tau " << tau;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 15);
+}
+
+TEST(OtpPrediction, EndTimeUpdatesLandOnTheRightTimes) {
+  for (double duration : {0.8, 1.0, 1.6}) {
+    IdealReach r;
+    r.duration = duration;
+    r.rate = 90.0;
+    OtpParams p = ideal_params(r);
+    p.default_duration = 1.24;  // the guess, wrong on purpose
+    p.update_at_speed_peak = true;
+    p.update_at_acceleration_peaks = true;
+    p.window = 9;
+    p.model_fit = false;  // the extrema alone
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(robot());
+    int seen = 0;
+    for (int k = 0; k <= static_cast<int>((r.t0 + duration + 0.3) * r.rate); ++k) {
+      const double t = k / r.rate;
+      const OtpPrediction o = pred->update(t, r.at(t));
+      if (!o.t_end || o.end_time_updates == seen) continue;
+      seen = o.end_time_updates;
+      // each update moves the end time onto the reach's true end
+      EXPECT_NEAR(*o.t_end, r.t0 + duration, 0.02 * duration) << "duration " << duration << " updates " << seen;
+    }
+    EXPECT_EQ(seen, 7) << "acceleration peak, speed peak and deceleration peak all seen (duration " << duration << ")";
+  }
+}
+
+TEST(OtpPrediction, ModelFitFindsTheEndTimeOnNoisyData) {
+  for (double duration : {0.9, 1.24, 1.6}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      IdealReach r;
+      r.duration = duration;
+      Rng rng(seed);
+      OtpParams p;  // default guess 1.24 s; tracker-like noise of 4 mm
+      auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+      pred->set_receiver(robot());
+      OtpPrediction o;
+      const double until = r.t0 + 0.65 * duration;
+      for (int k = 0; k / r.rate <= until; ++k) {
+        const double t = k / r.rate;
+        o = pred->update(t, r.at(t) + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.004);
+      }
+      ASSERT_TRUE(o.t_end) << duration << " seed " << seed;
+      EXPECT_TRUE(o.end_time_updates & 8) << "the model fit ran";
+      EXPECT_NEAR(*o.t_end, r.t0 + duration, 0.08 * duration) << duration << " seed " << seed;
+      ASSERT_TRUE(o.dynamic_otp);
+      EXPECT_LT((*o.dynamic_otp - r.b).norm(), 0.05) << duration << " seed " << seed;
+    }
+  }
+}
+
+TEST(OtpPrediction, StagesGoFixedBlendedLocked) {
+  const IdealReach r;
+  auto pred = make_otp_predictor(OtpMethod::kIntegrated, OtpParams{});
+  pred->set_receiver(robot());
+  std::vector<OtpStage> order;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = k / r.rate;
+    const OtpPrediction o = pred->update(t, r.at(t));
+    if (o.stage != OtpStage::kNone && (order.empty() || order.back() != o.stage)) order.push_back(o.stage);
+  }
+  EXPECT_EQ(order, (std::vector<OtpStage>{OtpStage::kFixed, OtpStage::kBlended, OtpStage::kLocked}));
+}
+
+TEST(OtpPrediction, StaysFiniteWithNoisyJitteryDroppedSamples) {
+  const IdealReach r;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Rng rng(seed);
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, OtpParams{});
+    pred->set_receiver(robot());
+    double last_error = 1e9;
+    bool any = false;
+    for (int k = 0; k <= 90; ++k) {
+      if (rng.chance(0.3)) continue;  // dropped frames
+      const double t = k / r.rate + rng.uniform(-0.004, 0.004);
+      const Vec3 h = r.at(t) + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.006;
+      const OtpPrediction o = pred->update(t, h);
+      for (const auto& x : {o.static_otp, o.dynamic_otp, o.integrated_otp})
+        if (x) {
+          ASSERT_TRUE(x->allFinite()) << seed << " t " << t;
+        }
+      ASSERT_TRUE(std::isfinite(o.confidence));
+      if (o.integrated_otp && o.reaching) {
+        any = true;
+        last_error = (*o.integrated_otp - r.b).norm();
+        // never wild: within the reach's own scale
+        EXPECT_LT((*o.integrated_otp - r.b).norm(), 0.6) << seed << " t " << t;
+      }
+    }
+    EXPECT_TRUE(any) << seed;
+    EXPECT_LT(last_error, 0.03) << seed;
+  }
+}
+
+TEST(OtpPrediction, WalkingAloneIsNoReach) {
+  OtpParams p;
+  auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+  pred->set_receiver(robot());
+  pred->set_body_velocity(Vec3(-1.0, 0, 0));  // the person walks towards the robot
+  for (int k = 0; k < 60; ++k) {
+    const double t = k / 30.0;
+    const OtpPrediction o = pred->update(t, Vec3(3.0 - t, 0.2, 0.85));  // the hand moves with the body
+    EXPECT_FALSE(o.reaching) << t;
+  }
+}
+
+TEST(OtpPrediction, BaselinesBehindTheSameInterface) {
+  const IdealReach r;
+  auto hand = make_otp_predictor(OtpMethod::kCurrentHand, OtpParams{});
+  auto cv = make_otp_predictor(OtpMethod::kConstantVelocity, OtpParams{});
+  for (auto* p : {hand.get(), cv.get()}) p->set_receiver(robot());
+  for (int k = 0; k <= 60; ++k) {
+    const double t = k / r.rate;
+    const OtpPrediction a = hand->update(t, r.at(t));
+    const OtpPrediction b = cv->update(t, r.at(t));
+    ASSERT_TRUE(a.integrated_otp);
+    EXPECT_EQ(*a.integrated_otp, r.at(t));
+    if (b.reaching && t > r.t0 + 0.2 && t < r.t0 + r.duration - 0.1) {
+      // constant velocity to the nominal end: ahead of the hand, along the motion (it overshoots
+      // around the speed peak: that is the baseline's weakness)
+      EXPECT_GT((*b.integrated_otp - r.at(t)).dot(r.b - r.a), 0.0) << t;
+      ASSERT_TRUE(b.t_end);
+      EXPECT_NEAR(*b.t_end, r.t0 + r.duration, 0.1);
+    }
+  }
+  EXPECT_EQ(hand->name(), "current_hand");
+  EXPECT_EQ(cv->name(), "constant_velocity");
+}
+
+}  // namespace
+}  // namespace hs
