@@ -114,7 +114,8 @@ TEST(OtpPrediction, ModelFitFindsTheEndTimeOnNoisyData) {
       EXPECT_TRUE(o.end_time_updates & 8) << "the model fit ran";
       EXPECT_NEAR(*o.t_end, r.t0 + duration, 0.08 * duration) << duration << " seed " << seed;
       ASSERT_TRUE(o.dynamic_otp);
-      EXPECT_LT((*o.dynamic_otp - r.b).norm(), 0.05) << duration << " seed " << seed;
+      const Vec3 end = o.dynamic_otp.value_or(Vec3::Constant(1e9));
+      EXPECT_LT((end - r.b).norm(), 0.05) << duration << " seed " << seed;
     }
   }
 }
