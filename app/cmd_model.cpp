@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 namespace hs::app {
 
@@ -107,19 +106,8 @@ int model_fk(const Context& ctx, const ModelArgs& args, const std::string& chain
   const KinematicChain chain = model.chain(ends->root, ends->tip);
   VecX q = VecX::Zero(chain.dof());
   if (!q_list.empty()) {
-    std::vector<double> values;
-    std::stringstream ss(q_list);
-    for (std::string item; std::getline(ss, item, ',');) {
-      try {
-        std::size_t used = 0;
-        values.push_back(std::stod(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
-      } catch (const std::exception&) {
-        std::fprintf(stderr, "--q: '%s' is not a number (expected %d comma-separated joint values)\n", item.c_str(),
-                     chain.dof());
-        return kBadInput;
-      }
-    }
+    const std::vector<double> values =
+        parse_number_list(q_list, "--q", std::to_string(chain.dof()) + " comma-separated joint values");
     if (static_cast<int>(values.size()) != chain.dof()) {
       std::fprintf(stderr, "--q: %zu values given, chain %s -> %s has %d joints (", values.size(),
                    chain.root().c_str(), chain.tip().c_str(), chain.dof());

@@ -7,7 +7,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 namespace hs::app {
 
@@ -25,20 +24,8 @@ detected from the hand itself.)";
 
 int predict(const Context& ctx, const PredictArgs& args) {
   // the receiver
-  std::vector<double> pose;
-  {
-    std::stringstream ss(args.robot_pose);
-    for (std::string item; std::getline(ss, item, ',');) {
-      try {
-        std::size_t used = 0;
-        pose.push_back(std::stod(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
-      } catch (const std::exception&) {
-        throw InputError({"--robot-pose"}, "'" + item + "' is not a number (expected x,y,z,yaw)");
-      }
-    }
-    if (pose.size() != 4) throw InputError({"--robot-pose"}, "expected four numbers x,y,z,yaw");
-  }
+  const std::vector<double> pose = parse_number_list(args.robot_pose, "--robot-pose", "x,y,z,yaw");
+  if (pose.size() != 4) throw InputError({"--robot-pose"}, "expected four numbers x,y,z,yaw");
   const std::vector<std::string> body = {"wrist_x", "wrist_y", "wrist_z", "torso_x", "torso_y", "torso_z"};
   const CsvTable table = read_csv(args.hands, {"t", "hand_x", "hand_y", "hand_z"}, body);
   const int it = table.column("t"), ihx = table.column("hand_x");

@@ -90,6 +90,10 @@ struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
 int eval_otp(const Context& ctx, const EvalArgs& args);
 
+/// A comma-separated list of numbers given to `option` ("0.4,0,0,0"); throws InputError naming the
+/// option and the item that is not a number, `expected` says what was wanted.
+std::vector<double> parse_number_list(const std::string& text, const std::string& option, const std::string& expected);
+
 /// The robot model of the parameters (warnings logged).
 RobotModel load_robot(const Context& ctx);
 

@@ -1,6 +1,9 @@
 #include "commands.hpp"
 
+#include "hs/common/error.hpp"
 #include "hs/params/yaml.hpp"
+
+#include <sstream>
 
 namespace hs::app {
 
@@ -10,6 +13,21 @@ std::filesystem::path Context::resolve(const std::filesystem::path& p) const {
 
 void Context::load_params() {
   if (params_file) params = load_params_file(*params_file, registry, params);
+}
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& option, const std::string& expected) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError({option}, "'" + item + "' is not a number (expected " + expected + ")");
+    }
+  }
+  return values;
 }
 
 }  // namespace hs::app
