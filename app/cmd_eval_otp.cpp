@@ -110,8 +110,7 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
         const auto& h = predictors[static_cast<std::size_t>(m)].history();
         if (i < h.size()) s.otp[static_cast<std::size_t>(m)] = h[i].best();
       }
-      for (const auto& [stamp, pos] : perception.tracker().track_history())
-        if (stamp == s.t) s.hand = pos;
+      s.hand = h0[i].hand;
       rec.steps.push_back(s);
       if (h0[i].onset_time && !rec.onset) rec.onset = h0[i].onset_time;
       if (h0[i].t_end) rec.predicted_end = h0[i].t_end;

@@ -414,9 +414,10 @@ class PredictorBase : public OtpPredictor {
     if (!static_) static_ = static_from(observer_.h0(), observer_.t0());
     return *static_;
   }
-  OtpPrediction base(Seconds t) const {
+  OtpPrediction base(Seconds t, const Vec3& hand) const {
     OtpPrediction out;
     out.t = t;
+    out.hand = hand;
     out.reaching = observer_.reaching();
     if (out.reaching) {
       out.onset_time = observer_.t0();
@@ -443,7 +444,7 @@ class IntegratedPredictor final : public PredictorBase {
 
   OtpPrediction update(Seconds t, const Vec3& hand) override {
     observer_.add(t, hand);
-    OtpPrediction out = base(t);
+    OtpPrediction out = base(t, hand);
     if (!out.reaching) {
       if (initiated_) {  // the handover is on, the reach not yet: the static OTP of the posture now
         out.static_otp = out.integrated_otp = static_from(hand, t);
@@ -512,7 +513,7 @@ class CurrentHandPredictor final : public PredictorBase {
   std::string name() const override { return "current_hand"; }
   OtpPrediction update(Seconds t, const Vec3& hand) override {
     observer_.add(t, hand);
-    OtpPrediction out = base(t);
+    OtpPrediction out = base(t, hand);
     out.integrated_otp = hand;
     out.stage = OtpStage::kLocked;
     out.confidence = out.reaching ? 0.5 : 0.1;
@@ -526,7 +527,7 @@ class ConstantVelocityPredictor final : public PredictorBase {
   std::string name() const override { return "constant_velocity"; }
   OtpPrediction update(Seconds t, const Vec3& hand) override {
     observer_.add(t, hand);
-    OtpPrediction out = base(t);
+    OtpPrediction out = base(t, hand);
     if (!out.reaching) {
       out.integrated_otp = hand;
       return out;

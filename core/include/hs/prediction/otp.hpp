@@ -39,6 +39,7 @@ struct ReceiverFrame {
 
 struct OtpPrediction {
   Seconds t = 0;
+  Vec3 hand = Vec3::Zero();           ///< the hand position this prediction was made from
   OtpStage stage = OtpStage::kNone;
   bool reaching = false;              ///< a reach onset has been seen
   std::optional<Seconds> onset_time;  ///< t0
