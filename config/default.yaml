@@ -179,6 +179,7 @@ prediction:
     onset_search: 0.25  # reach start fitted within this much around its first estimate [s] range 0..1 (live)
     onset_samples: 3  # samples above onset_speed in a row range 1..30 (live)
     onset_min_rise: 0.04  # minimum hand travel towards the robot for an onset [m] range 0..0.5 (live)
+    onset_moving_rise: 0.1  # hand travel needed for an onset when the hand was never seen at rest [m] range 0..1 (live)
     usable_after: 0.35  # t_s - t_0: the integrated OTP stays static before (eq 8.10) [s] range 0..3 (live)
     lock_distance: 0.06  # integrated OTP locks to the hand this close to it [m] range 0..0.5 (live)
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)

@@ -128,14 +128,14 @@ class ReachObserver {
     std::size_t k = centred_.size() - 1;
     while (k > 0 && centred_[k].speed > p_.onset_rest_speed) --k;
     const Centred& rest = centred_[k];
-    // a reach starts from rest: without a calm sample before (tracking began mid-motion, e.g. while
-    // the person still walked in) there is no onset to date
-    if (rest.speed > p_.onset_rest_speed) return;
     Vec3 to_receiver = receiver_.origin - rest.p;
     to_receiver.z() = 0;
     // the hand's travel relative to the walking body (an arm swing while walking stays small)
     const double rise = ((samples_.back().p - samples_.back().body) - (rest.p - rest.body)).dot(to_receiver.norm() > 1e-6 ? Vec3(to_receiver.normalized()) : Vec3::Zero());
     if (rise < p_.onset_min_rise) return;
+    // a reach starts from rest; when tracking began mid-motion (no calm sample before) only a long
+    // travel towards the robot counts, not what the walk in or an arm swing does
+    if (rest.speed > p_.onset_rest_speed && rise < p_.onset_moving_rise) return;
     // Early in a minimum-jerk reach the speed grows with the square of the time since the start:
     // extrapolate sqrt(speed) from the rest crossing and the detection back to zero, then refine the
     // start by fitting the minimum-jerk profile to the raw samples around it.

@@ -175,6 +175,29 @@ TEST(OtpPrediction, WalkingAloneIsNoReach) {
   }
 }
 
+TEST(OtpPrediction, TrackingThatBeginsMidReachStillFindsALongReach) {
+  const IdealReach r;  // 0.63 m reach
+  auto pred = make_otp_predictor(OtpMethod::kIntegrated, OtpParams{});
+  pred->set_receiver(robot());
+  bool reaching = false;
+  for (int k = 0; k <= 90; ++k) {
+    const double t = k / r.rate;
+    if (t < r.t0 + 0.15 * r.duration) continue;  // the hand is first seen already moving
+    reaching = pred->update(t, r.at(t)).reaching || reaching;
+  }
+  EXPECT_TRUE(reaching);
+  // a short motion first seen while moving (the end of a walk in, an arm swing) is no reach
+  IdealReach small;
+  small.b = small.a + Vec3(-0.06, 0, 0);
+  auto other = make_otp_predictor(OtpMethod::kIntegrated, OtpParams{});
+  other->set_receiver(robot());
+  for (int k = 0; k <= 90; ++k) {
+    const double t = k / small.rate;
+    if (t < small.t0 + 0.3 * small.duration) continue;
+    EXPECT_FALSE(other->update(t, small.at(t)).reaching) << t;
+  }
+}
+
 TEST(OtpPrediction, BaselinesBehindTheSameInterface) {
   const IdealReach r;
   auto hand = make_otp_predictor(OtpMethod::kCurrentHand, OtpParams{});

@@ -37,6 +37,7 @@ struct OtpParams {
   double onset_rest_speed = 0.08;  // [m/s] the onset is dated back to the last time below this
   int onset_samples = 3;           // samples above onset_speed in a row
   double onset_search = 0.25;      // [s] the start is fitted within this much around its first estimate
+  double onset_moving_rise = 0.10; // [m] the travel needed when the hand was never seen at rest
   double onset_min_rise = 0.04;    // [m] and the hand moved at least this far towards the robot
   // integrated OTP (eqs 8.9, 8.10)
   double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
@@ -82,6 +83,8 @@ struct OtpParams {
     v(s.onset_samples, {.name = "onset_samples", .min = 1, .max = 30, .live = true, .doc = "samples above onset_speed in a row"});
     v(s.onset_min_rise, {.name = "onset_min_rise", .unit = "m", .min = 0, .max = 0.5, .live = true,
                          .doc = "minimum hand travel towards the robot for an onset"});
+    v(s.onset_moving_rise, {.name = "onset_moving_rise", .unit = "m", .min = 0, .max = 1, .live = true,
+                            .doc = "hand travel needed for an onset when the hand was never seen at rest"});
     v(s.usable_after, {.name = "usable_after", .unit = "s", .min = 0, .max = 3, .live = true,
                        .doc = "t_s - t_0: the integrated OTP stays static before (eq 8.10)"});
     v(s.lock_distance, {.name = "lock_distance", .unit = "m", .min = 0, .max = 0.5, .live = true,
