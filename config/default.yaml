@@ -184,3 +184,10 @@ prediction:
     lock_distance: 0.06  # integrated OTP locks to the hand this close to it [m] range 0..0.5 (live)
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)
+motion:
+  bt:
+    directory: "assets/trajectories"  # base-trajectory files (*.bt), relative to the asset root
+    p_offset: [-0.05, 0, 0]  # approach offset added to the goal for the BT selection (eq 7.1), arm root frame [m] range -1..1 (live)
+    ik_iterations: 200  # iterations of the goal-validation IK range 1..10000 (live)
+    ik_damping: 0.05  # damping of the goal-validation IK [m] range 1e-04..1 (live)
+    ik_tolerance: 0.01  # a goal the IK gets this close to is reachable [m] range 1e-04..0.2 (live)

@@ -25,6 +25,7 @@ add_library(hs_core
   src/perception/hand_tracker.cpp
   src/perception/opencv_pose_detector.cpp
   src/prediction/otp.cpp
+  src/motion/base_trajectory.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)

@@ -11,6 +11,7 @@ add_executable(hs_unit_tests
   unit/model/collision_test.cpp
   unit/prediction/otp_test.cpp
   unit/io/csv_test.cpp
+  unit/motion/base_trajectory_test.cpp
 )
 target_link_libraries(hs_unit_tests PRIVATE hs::core GTest::gtest GTest::gtest_main)
 target_compile_definitions(hs_unit_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "hs/params/model.hpp"
+#include "hs/params/motion.hpp"
 #include "hs/params/perception.hpp"
 #include "hs/params/prediction.hpp"
 #include "hs/params/sim.hpp"
@@ -15,6 +16,7 @@ struct Params {
   SimParams sim;
   PerceptionParams perception;
   PredictionParams prediction;
+  MotionParams motion;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -23,6 +25,7 @@ struct Params {
     v.group("sim", s.sim);
     v.group("perception", s.perception);
     v.group("prediction", s.prediction);
+    v.group("motion", s.motion);
   }
 };
 
