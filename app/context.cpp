@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/common/text.hpp"
 #include "hs/params/yaml.hpp"
 
 #include <sstream>
@@ -19,13 +20,9 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   std::vector<double> values;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError({option}, "'" + item + "' is not a number (expected " + expected + ")");
-    }
+    const auto x = parse_number(item);
+    if (!x) throw InputError({option}, "'" + item + "' is not a number (expected " + expected + ")");
+    values.push_back(*x);
   }
   return values;
 }

@@ -2,6 +2,7 @@
 add_library(hs_core
   src/common/error.cpp
   src/common/math.cpp
+  src/common/text.cpp
   src/params/schema.cpp
   src/params/yaml.cpp
   src/model/robot_model.cpp

@@ -1,6 +1,7 @@
 #include "hs/motion/base_trajectory.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/common/text.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -68,13 +69,9 @@ BaseTrajectory parse_base_trajectory(std::string_view text, const std::string& s
     if (key != "point") fail("unknown key '" + key + "' (expected name, arm, units or point)");
     std::vector<double> values;
     for (const auto& w : rest) {
-      try {
-        std::size_t used = 0;
-        values.push_back(std::stod(w, &used));
-        if (used != w.size()) throw std::invalid_argument(w);
-      } catch (const std::exception&) {
-        fail("'" + w + "' is not a number");
-      }
+      const auto x = parse_number(w);
+      if (!x) fail("'" + w + "' is not a number");
+      values.push_back(*x);
     }
     raw.emplace_back(line_no, values);
   }

@@ -1,5 +1,7 @@
 #include "hs/params/yaml.hpp"
 
+#include "hs/common/text.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -21,14 +23,7 @@ std::optional<double> as_number(const YAML::Node& node) {
   if (s == ".inf" || s == "inf") return INFINITY;
   if (s == "-.inf" || s == "-inf") return -INFINITY;
   if (s == "nan" || s == ".nan") return std::nullopt;
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(s, &used);
-    if (used != s.size()) return std::nullopt;
-    return x;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  return parse_number(s);
 }
 
 std::optional<std::int64_t> as_integer(const YAML::Node& node) {
