@@ -33,11 +33,19 @@ TEST(BaseTrajectories, TheShippedOnesLoadAndCoverTheFront) {
     EXPECT_NEAR(bt.duration(), 1.5, 1e-9) << bt.name;
     EXPECT_GT(bt.p_final().x(), 0.3) << bt.name << ": in front of the robot";
     EXPECT_TRUE(db.chain(bt.arm).within_limits(bt.points.back().q)) << bt.name;
-    // gesture-like: the wrist (j4) moves last, the shoulder (j0) first
-    const auto& first = bt.points.front().q;
+    // gesture-like: the shoulder (j0) leads, the wrist (j4) comes last: at every waypoint before
+    // the end the shoulder has done a clearly larger share of its motion than the wrist
     const auto& last = bt.points.back().q;
-    EXPECT_GE(std::abs(first[0]) / std::max(1e-9, std::abs(last[0])), 0.5) << bt.name;
-    EXPECT_LE(std::abs(first[4]) / std::max(1e-9, std::abs(last[4])), 0.1) << bt.name;
+    for (std::size_t k = 0; k + 1 < bt.points.size(); ++k) {
+      const auto& q = bt.points[k].q;
+      const double shoulder = std::abs(q[0]) / std::max(1e-9, std::abs(last[0]));
+      const double wrist = std::abs(q[4]) / std::max(1e-9, std::abs(last[4]));
+      EXPECT_GE(shoulder, wrist + 0.15) << bt.name << " point " << k;
+    }
+    EXPECT_LE(std::abs(bt.points.front().q[4]), 1e-9) << bt.name << ": the wrist waits for the first segment";
+    // and every segment's spline peaks within the URDF speed limits (checked on load)
+    for (std::size_t k = 0; k < bt.points.size(); ++k) ASSERT_EQ(bt.points[k].velocity.size(), 7) << bt.name;
+    EXPECT_TRUE(bt.points.back().velocity.isZero()) << bt.name << ": it ends at rest";
   }
   EXPECT_GE(right, 3);
   EXPECT_EQ(left, right) << "every right-arm BT is mirrored for the left arm";
@@ -105,6 +113,8 @@ TEST(BaseTrajectories, BadFilesNameFileAndLine) {
            Case{head + "point 0.5 0 0 0 170 0 0 0\n", "bad.bt:4: right_arm_j3 = 170 deg is outside its limits"},
            Case{head + "point 0.5 0 0 0 x 0 0 0\n", "bad.bt:4: 'x' is not a number"},
            Case{head + "speed 3\n", "bad.bt:4: unknown key 'speed'"},
+           Case{head + "point 0.1 0 0 0 60 0 0 0\n", "bad.bt:4: right_arm_j3 peaks at 900 deg/s in the segment to this point"},
+           Case{head + "point 1 0 0 0 30 0 0 0\npoint 0.1 0 0 0 0 0 0 0\n", "bad.bt:5: right_arm_j3 peaks at 450"},
            Case{"name x\narm middle\n", "bad.bt:2: arm 'middle'"},
            Case{"arm right\npoint 0.5 0 0 0 0 0 0 0\n", "bad.bt: no 'name'"},
            Case{"name x\narm right\n", "no 'point' lines"},
@@ -114,6 +124,32 @@ TEST(BaseTrajectories, BadFilesNameFileAndLine) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << "got: " << e << "\nexpected: " << c.expect;
   }
   EXPECT_THROW(BtDatabase(test::floka(), Params{}, "/nonexistent"), InputError);
+}
+
+TEST(BaseTrajectories, TheReadyPoseIsLoadedAndMirrored) {
+  const auto& db = database();
+  const VecX& right = db.ready(Side::kRight);
+  const VecX& left = db.ready(Side::kLeft);
+  ASSERT_EQ(right.size(), 7);
+  EXPECT_NEAR(right[3], 20.0 * kPi / 180.0, 1e-12) << "assets/trajectories/ready.pose";
+  const Vec3 a = db.chain(Side::kRight).fk(right).translation(), b = db.chain(Side::kLeft).fk(left).translation();
+  EXPECT_NEAR(a.x(), b.x(), 1e-9);
+  EXPECT_NEAR(a.y(), -b.y(), 1e-9);
+  EXPECT_NEAR(a.z(), b.z(), 1e-9);
+  const std::array<KinematicChain, 2> arms{db.chain(Side::kRight), db.chain(Side::kLeft)};
+  const auto error = [&](const std::string& text) {
+    try {
+      parse_arm_pose(text, "bad.pose", arms);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("name r\narm right\npose 0 0 0\n").find("bad.pose:3: expected 7 joint values, got 3"),
+            std::string::npos);
+  EXPECT_NE(error("name r\narm right\npose 0 0 0 0 0 0 0\npose 0 0 0 0 0 0 0\n").find("bad.pose:4: a pose file holds one"),
+            std::string::npos);
+  EXPECT_NE(error("name r\narm right\npoint 0 0 0 0 0 0 0\n").find("bad.pose:3: unknown key 'point'"), std::string::npos);
 }
 
 TEST(BaseTrajectories, TheCommandAccumulatesTheDurations) {

@@ -10,6 +10,8 @@
 //   arm right|left
 //   units deg|rad                      (default rad)
 //   point <duration s> <q_0> ... <q_n-1>   one per waypoint, the arm chain's variables in order
+// A pose file (*.pose; `ready.pose` is the arm's ready pose, where the retreat ends) has the same
+// name/arm/units lines and one `pose <q_0> ... <q_n-1>` line.
 #pragma once
 
 #include "hs/common/commands.hpp"
@@ -28,6 +30,7 @@ struct BaseTrajectory {
   struct Point {
     VecX q;
     double duration = 0;  ///< time to reach q from the previous point [s]
+    VecX velocity;        ///< sent with the point: mean of the neighbouring slopes, 0 at turns and the end
   };
   std::string name;
   Side arm = Side::kRight;
@@ -41,10 +44,22 @@ struct BaseTrajectory {
   JointTrajectory to_trajectory(const KinematicChain& chain, const std::string& controller) const;
 };
 
+/// Largest speed of the cubic Hermite from (p0, v0) to (p1, v1) over d seconds.
+double hermite_peak_speed(double p0, double v0, double p1, double v1, double d);
+
 /// Parses one BT file's text; `arms` are the two arm chains (right, left) for the joint count, the
 /// limits and p_final. Throws InputError with source and line.
 BaseTrajectory parse_base_trajectory(std::string_view text, const std::string& source,
                                      const std::array<KinematicChain, 2>& arms);
+
+/// One arm pose from a *.pose file.
+struct ArmPose {
+  std::string name;
+  Side arm = Side::kRight;
+  VecX q;
+  std::string source;
+};
+ArmPose parse_arm_pose(std::string_view text, const std::string& source, const std::array<KinematicChain, 2>& arms);
 
 /// The result of selecting a BT for a goal.
 struct BtSelection {
@@ -55,12 +70,15 @@ struct BtSelection {
 
 class BtDatabase {
  public:
-  /// Loads every *.bt in `directory` (sorted by name) and mirrors each for the other arm. Throws
-  /// InputError for a bad file, an empty directory, or two BTs of one arm with the same name.
+  /// Loads every *.bt in `directory` (sorted by name) and mirrors each for the other arm, and the
+  /// ready pose from `ready.pose` (mirrored too). Throws InputError for a bad or missing file, an
+  /// empty directory, or two BTs of one arm with the same name.
   BtDatabase(const RobotModel& model, const Params& params, const std::filesystem::path& directory);
 
   const std::vector<BaseTrajectory>& all() const { return bts_; }
   const KinematicChain& chain(Side arm) const { return chains_[static_cast<std::size_t>(arm)]; }
+  /// The arm's ready pose (chain variables): where it waits and where the retreat ends.
+  const VecX& ready(Side arm) const { return ready_[static_cast<std::size_t>(arm)]; }
 
   /// Goal validation, then eq 7.1: the BT of `arm` with the nearest p_final to goal + p_offset
   /// (goal in the arm root frame). Nothing when no IK solution reaches the goal.
@@ -69,6 +87,7 @@ class BtDatabase {
  private:
   std::vector<BaseTrajectory> bts_;
   std::array<KinematicChain, 2> chains_;
+  std::array<VecX, 2> ready_;
 };
 
 /// Damped-least-squares position IK (eq 7.5 iterated), within the joint limits, from q_start.
