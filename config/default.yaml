@@ -191,3 +191,23 @@ motion:
     ik_iterations: 200  # iterations of the goal-validation IK range 1..10000 (live)
     ik_damping: 0.05  # damping of the goal-validation IK [m] range 1e-04..1 (live)
     ik_tolerance: 0.01  # a goal the IK gets this close to is reachable [m] range 1e-04..0.2 (live)
+    check_step: 0.02  # joint-space spacing of the base trajectory's collision check [rad] range 0.001..0.2 (live)
+  at:
+    rate: 100  # adaption cycles per second [Hz] range 10..1000
+    damping: 0.1  # lambda of the damped least squares (eq 7.5) range 1e-04..2 (live)
+    goal_damping: 0.8  # share of the remaining goal error commanded per cycle range 0.01..1 (live)
+    rotation_priority: 0.3  # weight of the orientation goal against the position goal range 0..1 (live)
+    command_duration: 0.25  # time_from_start of each adaption command [s] range 0.02..2 (live)
+    velocity_scale: 1  # runtime scale of the adaption's speed range 0..2 (live)
+    joint_speed_limit: 0.15  # per-joint speed clamp of the adaption (safety) [rad/s] range 0.01..3 (live)
+    orientation: "keep_bt_end"  # hand orientation during the adaption (one of: keep_bt_end away_from_shoulder) (live)
+    converge_distance: 0.045  # the reach is done this close to the goal [m] range 0.005..0.3 (live)
+    timeout: 6  # a reach that has not converged after this long stops [s] range 0.5..60 (live)
+    blend_before_end: 0.2  # the adaption takes over this long before the base trajectory ends [s] range 0..1 (live)
+  retreat:
+    planning_time: 1  # planner budget per attempt [s] range 0.01..30 (live)
+    attempts: 3  # planning attempts before a safe stop range 1..20 (live)
+    resolution: 0.02  # joint-space step of the motion validity checks [rad] range 0.001..0.2 (live)
+    speed: 0.4  # joint speed of the retreat [rad/s] range 0.01..3 (live)
+    escape_radius: 0.25  # largest joint change the escape from a colliding start may make [rad] range 0..1 (live)
+    ready_tolerance: 0.01  # the arm is in the ready pose when every joint is this close [rad] range 1e-04..0.2 (live)

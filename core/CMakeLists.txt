@@ -20,6 +20,8 @@ add_library(hs_core
   src/stack/scene_builder.cpp
   src/stack/perception_stage.cpp
   src/stack/prediction_stage.cpp
+  src/stack/reach_trial.cpp
+  src/stack/motion_stage.cpp
   src/perception/self_filter.cpp
   src/perception/organized.cpp
   src/perception/pcl_stepper.cpp
@@ -27,6 +29,9 @@ add_library(hs_core
   src/perception/opencv_pose_detector.cpp
   src/prediction/otp.cpp
   src/motion/base_trajectory.cpp
+  src/motion/adaption.cpp
+  src/motion/reach.cpp
+  src/motion/retreat.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)
@@ -42,4 +47,8 @@ target_link_libraries(hs_core PRIVATE ${PCL_LIBRARIES})
 # OpenCV DNN for the optional keypoint backend (the imported targets bring its headers as SYSTEM)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc dnn)
 target_link_libraries(hs_core PRIVATE opencv_core opencv_imgproc opencv_dnn)
+# OMPL only inside src/motion/retreat.cpp (its CMake config gives variables only)
+find_package(ompl REQUIRED)
+target_include_directories(hs_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(hs_core PRIVATE ${OMPL_LIBRARIES})
 hs_warnings(hs_core)

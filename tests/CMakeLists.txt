@@ -19,6 +19,17 @@ target_compile_definitions(hs_unit_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE
 hs_warnings(hs_unit_tests)
 gtest_discover_tests(hs_unit_tests DISCOVERY_TIMEOUT 60)
 
+# Reaching and retreat: the adaption in the simulated robot, the planner from many start states.
+add_executable(hs_motion_tests
+  unit/motion/adaption_test.cpp
+  unit/motion/reach_test.cpp
+  unit/motion/retreat_test.cpp
+)
+target_link_libraries(hs_motion_tests PRIVATE hs::core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hs_motion_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hs_warnings(hs_motion_tests)
+gtest_discover_tests(hs_motion_tests DISCOVERY_TIMEOUT 60)
+
 # The simulator: slower tests of whole simulated stretches.
 add_executable(hs_sim_tests
   unit/sim/jtc_test.cpp

@@ -254,4 +254,22 @@ Shape cylinder_shape(double radius, double length) {
   return s;
 }
 
+AttachedObject held_object(const RobotModel& model, const FrameNames& frames, const ObjectParams& object, Side side) {
+  AttachedObject o;
+  o.link = model.require_link(side == Side::kRight ? frames.handover_right : frames.handover_left);
+  o.shape = cylinder_shape(object.radius, object.length);
+  // the hand: every link below the link the handover frame is mounted on
+  const auto& links = model.links();
+  const auto& joints = model.joints();
+  const int mount = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(o.link)].parent_joint)].parent_link;
+  std::vector<int> stack{mount};
+  while (!stack.empty()) {
+    const int l = stack.back();
+    stack.pop_back();
+    if (l != o.link) o.allowed_links.push_back(l);
+    for (int j : links[static_cast<std::size_t>(l)].child_joints) stack.push_back(joints[static_cast<std::size_t>(j)].child_link);
+  }
+  return o;
+}
+
 }  // namespace hs

@@ -26,16 +26,16 @@ bool has_pair(const std::vector<LinkPair>& pairs, const std::string& a, const st
 }
 
 AttachedObject bottle(const RobotModel& m) {
-  AttachedObject o;
-  o.link = m.require_link("handover_frame_right");
   const Params p;
-  o.shape = cylinder_shape(p.object.radius, p.object.length);
-  for (std::size_t l = 0; l < m.links().size(); ++l) {
-    const auto& name = m.links()[l].name;
-    if (name == "handmount_right" || name.starts_with("right_index") || name.starts_with("right_middle") ||
-        name.starts_with("right_ring") || name.starts_with("right_thumb"))
-      o.allowed_links.push_back(static_cast<int>(l));
+  const AttachedObject o = held_object(m, p.model.frames, p.object, Side::kRight);
+  // the hand it sits in: the mount and every finger link, nothing of the arm
+  EXPECT_EQ(o.link, m.require_link("handover_frame_right"));
+  for (const char* name : {"handmount_right", "right_index_proximal", "right_thumb_distal"}) {
+    const int l = m.require_link(name);
+    EXPECT_NE(std::find(o.allowed_links.begin(), o.allowed_links.end(), l), o.allowed_links.end()) << name;
   }
+  EXPECT_EQ(std::find(o.allowed_links.begin(), o.allowed_links.end(), m.require_link("right_forearm")),
+            o.allowed_links.end());
   return o;
 }
 

@@ -29,6 +29,10 @@ class KinematicChain {
 
   Iso3 fk(const VecX& q) const;
   void fk_jacobian(const VecX& q, Iso3& tip, Mat6X& jacobian) const;
+  /// Where the first moving joint's axis passes through, root frame (the shoulder of an arm chain).
+  Vec3 first_joint_position() const {
+    return segments_.empty() ? base_.translation() : Vec3(base_ * segments_.front().pivot);
+  }
   /// Rotation axis (root frame) of each variable at q; for mirroring and diagnostics.
   std::vector<Vec3> axes(const VecX& q) const;
 

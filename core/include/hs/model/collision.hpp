@@ -6,6 +6,7 @@
 // Not thread-safe: a checker keeps per-query scratch state. Use one per thread.
 #pragma once
 
+#include "hs/common/types.hpp"
 #include "hs/model/robot_model.hpp"
 #include "hs/params/model.hpp"
 
@@ -56,5 +57,9 @@ class SelfCollisionChecker {
 
 /// An object shape for `attach`: a cylinder of the object's size along the frame's z axis.
 Shape cylinder_shape(double radius, double length);
+
+/// The handed-over object as the robot carries it: a cylinder centred on that side's handover
+/// frame (axis along its z), allowed to touch every link of the hand it sits in.
+AttachedObject held_object(const RobotModel& model, const FrameNames& frames, const ObjectParams& object, Side side);
 
 }  // namespace hs

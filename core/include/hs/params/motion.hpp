@@ -12,6 +12,7 @@ struct BaseTrajectoryParams {
   int ik_iterations = 200;
   double ik_damping = 0.05;        // [m] lambda of the validation IK
   double ik_tolerance = 0.01;      // [m] a goal is reachable when the IK gets this close
+  double check_step = 0.02;        // [rad] the BT's joint path is collision-checked at this spacing
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -24,15 +25,92 @@ struct BaseTrajectoryParams {
                      .doc = "damping of the goal-validation IK"});
     v(s.ik_tolerance, {.name = "ik_tolerance", .unit = "m", .min = 1e-4, .max = 0.2, .live = true,
                        .doc = "a goal the IK gets this close to is reachable"});
+    v(s.check_step, {.name = "check_step", .unit = "rad", .min = 0.001, .max = 0.2, .live = true,
+                     .doc = "joint-space spacing of the base trajectory's collision check"});
+  }
+};
+
+/// How the adaption orients the handover frame (thesis 7.2.3).
+enum class AdaptionOrientation { kKeepBtEnd, kAwayFromShoulder };
+inline constexpr std::string_view kAdaptionOrientationNames[] = {"keep_bt_end", "away_from_shoulder"};
+
+/// The adaptive trajectory (AT): damped least squares (eq 7.5) on the current joint positions, one
+/// short JTC command per cycle. Defaults: the thesis's main adaption (HANDOVER.md §4: goal damping
+/// 0.8, joint speed limit 0.15 rad/s) with the §7 analysis's convergence distance and timeout.
+struct AdaptionParams {
+  double rate = 100.0;              // [Hz] adaption cycles (one JTC command each)
+  double damping = 0.1;             // [1] lambda of eq 7.5 (on the weighted task, metres and radians)
+  double goal_damping = 0.8;        // [1] share of the remaining goal error commanded per cycle
+  double rotation_priority = 0.3;   // [1] weight of the orientation task against the position task
+  double command_duration = 0.25;   // [s] time_from_start of each command (> one cycle)
+  double velocity_scale = 1.0;      // [1] runtime scale of the whole motion's speed
+  double joint_speed_limit = 0.15;  // [rad/s] per-joint clamp (safety; never above the URDF limit)
+  AdaptionOrientation orientation = AdaptionOrientation::kKeepBtEnd;
+  double converge_distance = 0.045;  // [m] done when the handover frame is this close to the goal
+  double timeout = 6.0;              // [s] from the start of the reach
+  double blend_before_end = 0.2;     // [s] the AT replaces the BT this long before the BT ends
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v(s.rate, {.name = "rate", .unit = "Hz", .min = 10, .max = 1000, .doc = "adaption cycles per second"});
+    v(s.damping, {.name = "damping", .unit = "1", .min = 1e-4, .max = 2, .live = true,
+                  .doc = "lambda of the damped least squares (eq 7.5)"});
+    v(s.goal_damping, {.name = "goal_damping", .unit = "1", .min = 0.01, .max = 1, .live = true,
+                       .doc = "share of the remaining goal error commanded per cycle"});
+    v(s.rotation_priority, {.name = "rotation_priority", .unit = "1", .min = 0, .max = 1, .live = true,
+                            .doc = "weight of the orientation goal against the position goal"});
+    v(s.command_duration, {.name = "command_duration", .unit = "s", .min = 0.02, .max = 2, .live = true,
+                           .doc = "time_from_start of each adaption command"});
+    v(s.velocity_scale, {.name = "velocity_scale", .unit = "1", .min = 0, .max = 2, .live = true,
+                         .doc = "runtime scale of the adaption's speed"});
+    v(s.joint_speed_limit, {.name = "joint_speed_limit", .unit = "rad/s", .min = 0.01, .max = 3, .live = true,
+                            .doc = "per-joint speed clamp of the adaption (safety)"});
+    v(s.orientation, {.name = "orientation", .live = true, .doc = "hand orientation during the adaption",
+                      .choices = kAdaptionOrientationNames});
+    v(s.converge_distance, {.name = "converge_distance", .unit = "m", .min = 0.005, .max = 0.3, .live = true,
+                            .doc = "the reach is done this close to the goal"});
+    v(s.timeout, {.name = "timeout", .unit = "s", .min = 0.5, .max = 60, .live = true,
+                  .doc = "a reach that has not converged after this long stops"});
+    v(s.blend_before_end, {.name = "blend_before_end", .unit = "s", .min = 0, .max = 1, .live = true,
+                           .doc = "the adaption takes over this long before the base trajectory ends"});
+  }
+};
+
+/// The retreat to the ready pose: OMPL in the arm's joint space with FCL validity checks, after an
+/// escape when noise left the start (virtually) in collision.
+struct RetreatParams {
+  double planning_time = 1.0;      // [s] OMPL's budget per attempt
+  int attempts = 3;                // planning attempts before a safe stop
+  double resolution = 0.02;        // [rad] joint-space step of the motion validity checks
+  double speed = 0.4;              // [rad/s] joint speed of the retreat (never above the URDF limit)
+  double escape_radius = 0.25;     // [rad] how far the escape may move a joint from the start
+  double ready_tolerance = 0.01;   // [rad] already in the ready pose when every joint is this close
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v(s.planning_time, {.name = "planning_time", .unit = "s", .min = 0.01, .max = 30, .live = true,
+                        .doc = "planner budget per attempt"});
+    v(s.attempts, {.name = "attempts", .min = 1, .max = 20, .live = true, .doc = "planning attempts before a safe stop"});
+    v(s.resolution, {.name = "resolution", .unit = "rad", .min = 0.001, .max = 0.2, .live = true,
+                     .doc = "joint-space step of the motion validity checks"});
+    v(s.speed, {.name = "speed", .unit = "rad/s", .min = 0.01, .max = 3, .live = true, .doc = "joint speed of the retreat"});
+    v(s.escape_radius, {.name = "escape_radius", .unit = "rad", .min = 0, .max = 1, .live = true,
+                        .doc = "largest joint change the escape from a colliding start may make"});
+    v(s.ready_tolerance, {.name = "ready_tolerance", .unit = "rad", .min = 1e-4, .max = 0.2, .live = true,
+                          .doc = "the arm is in the ready pose when every joint is this close"});
   }
 };
 
 struct MotionParams {
   BaseTrajectoryParams bt;
+  AdaptionParams at;
+  RetreatParams retreat;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v.group("bt", s.bt);
+    v.group("at", s.at);
+    v.group("retreat", s.retreat);
   }
 };
 

@@ -26,6 +26,8 @@ class PredictionStage {
 
   /// The newest prediction (t = capture time of the newest tracked frame).
   const OtpPrediction& latest() const { return latest_; }
+  /// True from the handover's initiation (the static OTP is fixed) until the next reset.
+  bool initiated() const { return initiated_; }
   /// Every prediction since the handover was initiated, in capture order.
   const std::vector<OtpPrediction>& history() const { return history_; }
   const ReceiverFrame& receiver() const { return receiver_; }

@@ -1,0 +1,85 @@
+// The adaptive trajectory (AT; HANDOVER.md §7, thesis 7.1.2 and 7.2.3): inverse instantaneous
+// kinematics by damped least squares (eq 7.5) that carries the handover frame from wherever the
+// base trajectory left it to the goal — which may move while it runs (the OTP is re-predicted).
+//
+// The AT integrates a joint reference q_r that starts at the BT's final waypoint (where the BT
+// was heading when the AT takes over) and is sent to the JTC every cycle. One cycle of length dt:
+//   e    = [p_goal - p(q_r) ;  w * rotvec(R_goal R(q_r)^T)]            (position/rotation priorities)
+//   J_w  = [J_pos ; w * J_rot] at q_r
+//   dq   = velocity_scale * goal_damping * dt / T * J_w^T (J_w J_w^T + lambda^2 I)^-1 e     (eq 7.5)
+//   dq   scaled down as a whole until every |dq_i| <= v_i * dt              (per-joint speed clamp)
+//   q_r += dq (inside the joint limits); command: q_r at time_from_start T = command_duration
+// so the reference closes `goal_damping` of the remaining error per command duration (the goal
+// damping sets the speed), never faster than v_i = min(joint_speed_limit, URDF limit), and the JTC
+// follows it smoothly with every command sent long before the previous one ends. The reference,
+// not the measured joints, carries the motion: a compliant arm lags its commands, and a target
+// taken from lagging joints would pull the controller backwards. The measured joints decide when
+// the goal is reached. Every command is checked for self-collision (with the carried object when
+// the checker has it attached) before it is returned; a command in collision is never returned,
+// the reference stays where it was (the arm holds at its last checked command), and the colliding
+// pair is reported.
+#pragma once
+
+#include "hs/common/commands.hpp"
+#include "hs/model/chain.hpp"
+#include "hs/model/collision.hpp"
+#include "hs/params/motion.hpp"
+
+#include <optional>
+#include <string>
+
+namespace hs {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+/// eq 7.5 on a task whose rotation rows (of the Jacobian and of the error) are weighted by
+/// `rotation_weight` against the position rows; weight 0 solves the position task alone.
+VecX dls_step(const Mat6X& jacobian, const Vec6& error, double lambda, double rotation_weight);
+
+/// The rotation vector (root frame) of the rotation that takes `current` to `target`.
+Vec3 orientation_error(const Mat3& current, const Mat3& target);
+
+/// The handover-frame orientation the AT steers to (thesis 7.2.3): the one at the end of the BT
+/// (`kKeepBtEnd`), or that orientation turned by the smallest rotation that makes the hand face
+/// away from the shoulder towards the goal (`kAwayFromShoulder`): the frame axis that pointed most
+/// along shoulder -> hand at the BT's end is turned onto shoulder -> goal.
+Mat3 adaption_orientation(AdaptionOrientation strategy, const Iso3& bt_end, const Vec3& shoulder, const Vec3& goal);
+
+/// The per-joint speed clamp v_i = min(joint_speed_limit, URDF limit) [rad/s].
+VecX adaption_speed_limit(const KinematicChain& chain, const AdaptionParams& p);
+
+class Adaption {
+ public:
+  /// `chain`: the arm (torso_upper -> handover frame); `controller`: its JTC. The checker is used
+  /// for every command; attach the object to it while carrying.
+  Adaption(const KinematicChain& chain, std::string controller, const SelfCollisionChecker& checker);
+
+  /// Starts adapting towards `goal` (arm root frame) from the reference `q_start` (chain
+  /// variables: the BT's final waypoint); `bt_end` is the handover frame there.
+  void start(const Vec3& goal, const VecX& q_start, const Iso3& bt_end);
+  void set_goal(const Vec3& goal) { goal_ = goal; }
+  const Vec3& goal() const { return goal_; }
+
+  struct Step {
+    std::optional<JointTrajectory> command;  ///< checked, to send now; nothing when it would collide
+    VecX target;                             ///< the chain's joint target of this cycle
+    Vec3 position = Vec3::Zero();            ///< handover frame at the measured joints (root frame)
+    double position_error = 0;               ///< |p_goal - p(q)| at the measured joints [m]
+    double rotation_error = 0;               ///< of the reference [rad]
+    bool converged = false;                  ///< position_error <= converge_distance
+    std::string collision;                   ///< "a - b" when the target collides (command withheld)
+  };
+  /// One cycle of 1 / p.rate at the robot's current joints `robot_q` (all of its variables).
+  Step step(const VecX& robot_q, const AdaptionParams& p);
+  const VecX& reference() const { return q_ref_; }
+
+ private:
+  const KinematicChain& chain_;
+  std::string controller_;
+  const SelfCollisionChecker& checker_;
+  Vec3 goal_ = Vec3::Zero();
+  Iso3 bt_end_ = Iso3::Identity();
+  VecX q_ref_;
+};
+
+}  // namespace hs

@@ -1,0 +1,81 @@
+// One reaching motion of one arm (HANDOVER.md §7, thesis 7.2): goal validation, base-trajectory
+// selection (eq 7.1), the BT sent as one JTC trajectory after its whole joint path was checked for
+// self-collision, then — `blend_before_end` before the BT ends — the adaption (AT) replaces it by
+// trajectory replacement and carries the hand to the (possibly moving) goal. Every command it
+// returns has been checked; what it refuses to send is reported in `reason()`.
+//
+// Call start() once, then step() at the adaption rate with the robot's current joints; send what
+// they return at once. Goals are in the arm root frame (torso_upper).
+#pragma once
+
+#include "hs/motion/adaption.hpp"
+#include "hs/motion/base_trajectory.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hs {
+
+enum class ReachStatus { kIdle, kRejected, kBaseTrajectory, kAdapting, kReached, kCollisionStop, kTimeout };
+inline constexpr std::string_view kReachStatusNames[] = {"idle",    "rejected",       "base_trajectory", "adapting",
+                                                         "reached", "collision_stop", "timeout"};
+inline std::string_view to_string(ReachStatus s) { return kReachStatusNames[static_cast<int>(s)]; }
+
+class Reach {
+ public:
+  Reach(const BtDatabase& database, Side arm, const SelfCollisionChecker& checker);
+
+  /// Validates the goal, selects the BT and checks its joint path (from the current joints, every
+  /// `motion.bt.check_step` rad) for self-collision. Returns the BT command, or nothing with status kRejected
+  /// (no IK solution) or kCollisionStop (the BT would collide), and the reason.
+  std::optional<JointTrajectory> start(Seconds now, const Vec3& goal, const VecX& robot_q, const MotionParams& p);
+  /// A new goal (the OTP moved); the BT keeps running, the AT follows it.
+  void set_goal(const Vec3& goal);
+  /// One cycle: the AT command to send now, or nothing (BT still running, done, stopped).
+  std::optional<JointTrajectory> step(Seconds now, const VecX& robot_q, const MotionParams& p);
+  /// Ends the reach (e.g. the transfer happened); the arm stops at its last command.
+  void stop();
+
+  ReachStatus status() const { return status_; }
+  const std::string& reason() const { return reason_; }
+  /// BT or AT running (kReached keeps following the goal).
+  bool active() const;
+  Side arm() const { return arm_; }
+  const Vec3& goal() const { return goal_; }
+  Seconds started() const { return start_; }
+  std::optional<Seconds> reached_at() const { return reached_at_; }
+  Seconds blend_time() const { return blend_at_; }
+  /// The selected BT (nullptr before start or when rejected).
+  const BaseTrajectory* base_trajectory() const;
+  double epsilon() const { return epsilon_; }
+  /// Handover-frame distance to the goal at the last step [m].
+  double error() const { return error_; }
+  /// Handover-frame positions (root frame) at each step during the BT, and during the AT.
+  const std::vector<Vec3>& bt_trace() const { return bt_trace_; }
+  const std::vector<Vec3>& at_trace() const { return at_trace_; }
+  /// The chain joint targets the AT sent, oldest first (the retreat escapes back along them).
+  const std::vector<VecX>& at_path() const { return at_path_; }
+  int commands_sent() const { return sent_; }
+
+ private:
+  const BtDatabase& db_;
+  Side arm_;
+  const SelfCollisionChecker& checker_;
+  Adaption adaption_;
+  ReachStatus status_ = ReachStatus::kIdle;
+  std::string reason_;
+  int bt_index_ = -1;
+  double epsilon_ = 0, error_ = 0;
+  Vec3 goal_ = Vec3::Zero();
+  Seconds start_ = 0, blend_at_ = 0;
+  std::optional<Seconds> reached_at_;
+  std::vector<Vec3> bt_trace_, at_trace_;
+  std::vector<VecX> at_path_;
+  int sent_ = 0;
+};
+
+/// The arm's JTC name ("right_arm", "left_arm").
+std::string arm_controller(Side arm);
+
+}  // namespace hs
