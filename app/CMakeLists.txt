@@ -13,6 +13,7 @@ add_executable(handover-studio
   cmd_eval_tracking.cpp
   cmd_eval_otp.cpp
   cmd_predict.cpp
+  cmd_reach_map.cpp
   progress.cpp
 )
 find_package(glfw3 REQUIRED)

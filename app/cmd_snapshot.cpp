@@ -38,7 +38,8 @@ int snapshot(const Context& ctx, const SnapshotArgs& args) {
     std::fprintf(stderr, "error: --time: %g s is outside the scenario (0 to %g s)\n", args.time, scenario.duration);
     return kBadInput;
   }
-  Session session(model, ctx.params, scenario, args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed));
+  Session session(model, ctx.params, scenario, args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed),
+                  ctx.resolve(ctx.params.motion.bt.directory));
   Progress progress("snapshot", args.time);
   while (session.now() + 1e-9 < args.time) {
     session.tick();

@@ -90,6 +90,17 @@ struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
 int eval_otp(const Context& ctx, const EvalArgs& args);
 
+// reach-map: the §7 reachability analysis of one arm
+struct ReachMapArgs {
+  std::string arm = "right";
+  std::filesystem::path out = "out/reach-map";
+  double step = 0.05;     ///< grid spacing [m]
+  int threads = 0;        ///< 0: every core
+  bool carrying = false;  ///< with the object in the hand (checked for collisions too)
+  bool no_3d = false;     ///< skip the off-screen 3D view
+};
+int reach_map(const Context& ctx, const ReachMapArgs& args);
+
 /// A comma-separated list of numbers given to `option` ("0.4,0,0,0"); throws InputError naming the
 /// option and the item that is not a number, `expected` says what was wanted.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option, const std::string& expected);

@@ -295,7 +295,7 @@ int gui(const Context& ctx, const GuiArgs& args) {
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330");
 
-    LiveSession live(model, ctx.params, scenario, seed);
+    LiveSession live(model, ctx.params, scenario, seed, ctx.resolve(ctx.params.motion.bt.directory));
     ParamPanel panel(ctx.registry, ctx.params);
     viz::Orbit orbit;
     viz::RenderOptions options;

@@ -6,8 +6,12 @@
 
 namespace hs::app {
 
-LiveSession::LiveSession(const RobotModel& model, const Params& params, Scenario scenario, std::uint64_t seed)
-    : model_(model), params_(params), session_(std::make_unique<Session>(model, params, scenario, seed)) {
+LiveSession::LiveSession(const RobotModel& model, const Params& params, Scenario scenario, std::uint64_t seed,
+                         std::filesystem::path bt_directory)
+    : model_(model),
+      params_(params),
+      bt_directory_(std::move(bt_directory)),
+      session_(std::make_unique<Session>(model, params, scenario, seed, bt_directory_)) {
   scene_ = std::make_shared<Scene>(session_->scene());
   thread_ = std::thread([this] { run(); });
 }
@@ -69,7 +73,7 @@ void LiveSession::run() {
     }
     if (restart) {
       try {
-        auto fresh = std::make_unique<Session>(model_, params_, restart->first, restart->second);
+        auto fresh = std::make_unique<Session>(model_, params_, restart->first, restart->second, bt_directory_);
         fresh->set_params(params_, applied_revision_);
         session_ = std::move(fresh);
       } catch (const std::exception& e) {

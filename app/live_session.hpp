@@ -16,7 +16,8 @@ namespace hs::app {
 
 class LiveSession {
  public:
-  LiveSession(const RobotModel& model, const Params& params, Scenario scenario, std::uint64_t seed);
+  LiveSession(const RobotModel& model, const Params& params, Scenario scenario, std::uint64_t seed,
+              std::filesystem::path bt_directory);
   ~LiveSession();
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;
@@ -47,6 +48,7 @@ class LiveSession {
   std::deque<Commands> command_queue_;
   std::optional<std::pair<Scenario, std::uint64_t>> restart_;
   Params params_;
+  std::filesystem::path bt_directory_;
   int next_revision_ = 1;
   std::atomic<int> applied_revision_{0};
   std::atomic<bool> paused_{false};

@@ -137,6 +137,17 @@ int main(int argc, char** argv) {
   std::string evo_out = "out/eval-otp";
   add_eval_options(evo, evo_args, evo_out);
 
+  // reach-map
+  auto* rmap = cli.add_subcommand("reach-map", "reachability of one arm (BT + AT from the zero pose to every grid target, thesis 7.3.1)");
+  ReachMapArgs rmap_args;
+  std::string rmap_out = rmap_args.out.string();
+  rmap->add_option("--arm", rmap_args.arm, "right | left")->capture_default_str();
+  rmap->add_option("--out", rmap_out, "output folder")->capture_default_str();
+  rmap->add_option("--step", rmap_args.step, "grid spacing [m] (the thesis: 0.05, 4851 targets)")->capture_default_str();
+  rmap->add_option("--threads", rmap_args.threads, "worker threads (0: every core)")->capture_default_str();
+  rmap->add_flag("--carrying", rmap_args.carrying, "with the object in the hand");
+  rmap->add_flag("--no-3d", rmap_args.no_3d, "skip the off-screen 3D view");
+
   // bench
   auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
   bench->allow_extras();
@@ -210,6 +221,10 @@ int main(int argc, char** argv) {
     if (*evo) {
       evo_args.out = evo_out;
       return eval_otp(ctx, evo_args);
+    }
+    if (*rmap) {
+      rmap_args.out = rmap_out;
+      return reach_map(ctx, rmap_args);
     }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
   } catch (const hs::InputError& e) {

@@ -2,12 +2,14 @@
 
 namespace hs::app {
 
-Session::Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed)
+Session::Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed,
+                 const std::filesystem::path& bt_directory)
     : model_(model),
       params_(params),
       world_(std::make_unique<SimWorld>(model, params, scenario, seed)),
       perception_(model, params),
-      prediction_(model, params) {}
+      prediction_(model, params),
+      motion_(model, params, bt_directory) {}
 
 void Session::tick() {
   const SensorBatch batch = world_->advance(world_->now() + tick_period());
@@ -17,6 +19,9 @@ void Session::tick() {
   if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = world_->object().pose;
   perception_.consume(batch, world_->now(), carried);
   prediction_.consume(batch, perception_);
+  motion_.set_carrying(carried.has_value());
+  const Commands commands = motion_.step(world_->now(), perception_.scene_builder().joint_positions(), prediction_);
+  if (!commands.empty()) world_->send(commands);
 }
 
 Scene Session::scene() const {
@@ -26,6 +31,7 @@ Scene Session::scene() const {
   const HumanTruth& truth = world_->human().truth();
   if (s.otp.integrated_otp && truth.reach_start >= 0)
     s.signals.push_back({"OTP error (integrated vs the person's planned end) [m]", (*s.otp.integrated_otp - truth.planned_otp).norm(), 0.05});
+  motion_.fill(s);
   s.param_revision = revision_;
   add_simulator_truth(*world_, s);
   // until the behaviour exists, the person's simulated phase is shown
@@ -40,6 +46,7 @@ void Session::set_params(const Params& params, int revision) {
   world_->update_live_params(params);
   perception_.set_params(params);
   prediction_.set_params(params);
+  motion_.set_params(params);
 }
 
 }  // namespace hs::app

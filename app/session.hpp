@@ -8,6 +8,7 @@
 #include "hs/common/scene.hpp"
 #include "hs/sim/world.hpp"
 #include "hs/stack/perception_stage.hpp"
+#include "hs/stack/motion_stage.hpp"
 #include "hs/stack/prediction_stage.hpp"
 
 #include <memory>
@@ -16,7 +17,9 @@ namespace hs::app {
 
 class Session {
  public:
-  Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed);
+  /// `bt_directory`: the base trajectories (params.motion.bt.directory resolved against the assets).
+  Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed,
+          const std::filesystem::path& bt_directory);
 
   /// One tick of the stack (10 ms).
   void tick();
@@ -33,6 +36,7 @@ class Session {
   const SimWorld& world() const { return *world_; }
   const PerceptionStage& perception() const { return perception_; }
   const PredictionStage& prediction() const { return prediction_; }
+  const MotionStage& motion() const { return motion_; }
   const Params& params() const { return params_; }
   const RobotModel& model() const { return model_; }
 
@@ -42,6 +46,7 @@ class Session {
   std::unique_ptr<SimWorld> world_;
   PerceptionStage perception_;
   PredictionStage prediction_;
+  MotionStage motion_;
   int revision_ = 0;
 };
 

@@ -35,18 +35,19 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     bool header = false;
     for (const auto& [what, impls] : results_) {
-      const auto ref = std::find_if(impls.begin(), impls.end(),
-                                    [](const auto& kv) { return kv.first.ends_with("_ref"); });
-      if (ref == impls.end()) continue;
-      if (!header) {
-        std::printf("\n%-44s %-22s %14s %14s %10s\n", "CASE", "IMPLEMENTATION", "TIME", "REFERENCE", "SPEED-UP");
-        header = true;
-      }
-      const char* unit = benchmark::GetTimeUnitString(units_[what]);
-      for (const auto& [impl, t] : impls) {
-        if (impl == ref->first) continue;
-        std::printf("%-44s %-22s %11.3f %-2s %11.3f %-2s %9.2fx\n", what.c_str(), (impl + " vs " + ref->first).c_str(), t,
-                    unit, ref->second, unit, ref->second / t);
+      // every implementation against every reference of the case (a case may have several)
+      for (const auto& [ref_name, ref_time] : impls) {
+        if (!ref_name.ends_with("_ref")) continue;
+        if (!header) {
+          std::printf("\n%-44s %-34s %14s %14s %10s\n", "CASE", "IMPLEMENTATION", "TIME", "REFERENCE", "SPEED-UP");
+          header = true;
+        }
+        const char* unit = benchmark::GetTimeUnitString(units_[what]);
+        for (const auto& [impl, t] : impls) {
+          if (impl.ends_with("_ref")) continue;
+          std::printf("%-44s %-34s %11.3f %-2s %11.3f %-2s %9.2fx\n", what.c_str(), (impl + " vs " + ref_name).c_str(), t,
+                      unit, ref_time, unit, ref_time / t);
+        }
       }
     }
   }

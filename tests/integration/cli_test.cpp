@@ -285,5 +285,26 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
   EXPECT_NE(read_file(out + "/steps.csv").find("trial,t,tau,stage"), std::string::npos);
 }
 
+TEST(Cli, ReachMapWritesItsSummaryCsvAndPlots) {
+  const std::string out = ::testing::TempDir() + "/hs_reach_map";
+  // a coarse grid (0.25 m: 3 x 5 x 5 targets) keeps the test short; the full map is 0.05 m
+  const Outcome r = run("reach-map --arm right --step 0.25 --threads 2 --no-3d --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = read_file(out + "/summary.json");
+  for (const char* key : {"\"targets\": 75", "\"rejected\"", "\"reached\"", "\"collision_stop\"", "\"timeout\"",
+                          "\"wall_s\"", "\"colliding_commands_sent\": 0"})
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  const std::string csv = read_file(out + "/reach_map.csv");
+  EXPECT_EQ(csv.find("index,x,y,z,outcome,bt,time,final_error"), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 76);
+  EXPECT_NE(csv.find(",reached,"), std::string::npos) << "some target is reached";
+  EXPECT_NE(csv.find(",rejected,"), std::string::npos) << "some target is out of reach";
+  for (const char* png : {"/reach_map.png", "/final_error.png", "/at_paths.png"})
+    EXPECT_FALSE(read_file(out + png).empty()) << png;
+  const Outcome bad = run("reach-map --arm middle --out " + out);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--arm: 'middle': expected right or left"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 

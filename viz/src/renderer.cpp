@@ -699,6 +699,7 @@ void Renderer::render(const Scene& scene, const CameraView& view, int width, int
   }
 
   // ---- lines and dots ------------------------------------------------------------------------
+  gl.Enable(GL_PROGRAM_POINT_SIZE);  // the dots' size comes from the shader (also without a cloud)
   gl.UseProgram(r.flat);
   gl.UniformMatrix4fv(gl.GetUniformLocation(r.flat, "u_mvp"), 1, GL_FALSE, r.view_proj.data());
   gl.BindVertexArray(r.line_vao);
