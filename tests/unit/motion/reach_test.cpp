@@ -43,6 +43,35 @@ TEST(Reach, ConvergesToReachableGoalsNearEachBt) {
   }
 }
 
+// The other orientation strategy, and the adaption at 1 kHz instead of 100 Hz.
+TEST(Reach, ConvergesWithEitherOrientationStrategyAndAtOneKilohertz) {
+  const RobotModel& model = test::floka();
+  SelfCollisionChecker checker(model, params().model.collision);
+  struct Variant {
+    AdaptionOrientation orientation;
+    double rate;
+  };
+  for (const Variant v : {Variant{AdaptionOrientation::kAwayFromShoulder, 100.0},
+                          Variant{AdaptionOrientation::kKeepBtEnd, 1000.0}}) {
+    Params p = params();
+    p.motion.at.orientation = v.orientation;
+    p.motion.at.rate = v.rate;
+    for (const auto& bt : database().all()) {
+      if (bt.arm != Side::kRight) continue;
+      const Vec3 goal = bt.p_final() + Vec3(0.05, -0.06, 0.06);
+      const ReachTrial r = run_reach_trial(model, p, database(), checker, bt.arm, goal, model.zero_state());
+      EXPECT_EQ(r.outcome, ReachStatus::kReached) << bt.name << " at " << v.rate << " Hz: " << r.reason;
+      EXPECT_EQ(r.colliding_commands, 0);
+      EXPECT_LE(r.at_speed_ratio, 1.0 + 1e-9);
+      EXPECT_LE(r.urdf_speed_ratio, 1.0 + 1e-6);
+      EXPECT_EQ(r.starved, 0);
+      if (v.rate > 500) {
+        EXPECT_GT(r.commands, 500) << "one command per millisecond of adaption";
+      }
+    }
+  }
+}
+
 TEST(Reach, RejectsGoalsWithoutIkBeforeAnythingMoves) {
   const RobotModel& model = test::floka();
   SelfCollisionChecker checker(model, params().model.collision);
