@@ -262,6 +262,17 @@ KDL::Chain kdl_chain(const RobotModel& model, std::string_view root, std::string
 
 namespace hs {
 
+std::optional<int> hand_variable(const RobotModel& model, const FrameNames& frames, Side side, std::vector<int>* all) {
+  const int hf = model.require_link(side == Side::kRight ? frames.handover_right : frames.handover_left);
+  const int joint = model.links()[static_cast<std::size_t>(hf)].parent_joint;
+  if (joint < 0) return std::nullopt;
+  const int mount = model.joints()[static_cast<std::size_t>(joint)].parent_link;
+  const auto vars = model.subtree_variables(mount, false);
+  if (all) *all = vars;
+  if (vars.empty()) return std::nullopt;
+  return vars.front();
+}
+
 std::optional<ChainEnds> named_chain(const FrameNames& frames, std::string_view name) {
   if (name == "right_arm") return ChainEnds{frames.torso_upper, frames.handover_right};
   if (name == "left_arm") return ChainEnds{frames.torso_upper, frames.handover_left};

@@ -23,11 +23,11 @@ SimRobot::SimRobot(const RobotModel& model, const Params& params, const VecX& in
   }
   groups_["head"] = model.subtree_variables(model.require_link(f.head_base), true);
   for (Side side : {Side::kRight, Side::kLeft}) {
-    const std::string& frame = side == Side::kRight ? f.handover_right : f.handover_left;
-    const int hf = model.require_link(frame);
-    const int mount = model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(hf)].parent_joint)].parent_link;
-    const auto vars = model.subtree_variables(mount, false);
-    if (vars.size() != 1) throw InputError({model.source()}, "expected one open/close joint in the hand below " + frame);
+    std::vector<int> vars;
+    hs::hand_variable(model, f, side, &vars);
+    if (vars.size() != 1)
+      throw InputError({model.source()}, "expected one open/close joint in the hand below " +
+                                             (side == Side::kRight ? f.handover_right : f.handover_left));
     hand_var_[static_cast<int>(side)] = vars.front();
     hand_max_[static_cast<int>(side)] = model.variable_limits(vars.front()).upper;
   }

@@ -8,16 +8,11 @@ SceneBuilder::SceneBuilder(const RobotModel& model, const Params& params)
       q_(model.zero_state()),
       ft_chain_{model.chain(frames_.base, frames_.ft_right), model.chain(frames_.base, frames_.ft_left)},
       camera_chain_(model.chain(frames_.base, frames_.camera_hands)) {
-  for (int s = 0; s < 2; ++s) {
-    const std::string& frame = s == 0 ? frames_.handover_right : frames_.handover_left;
-    const int hf = model.require_link(frame);
-    const int mount = model.joints()[static_cast<std::size_t>(model.links()[static_cast<std::size_t>(hf)].parent_joint)].parent_link;
-    const auto vars = model.subtree_variables(mount, false);
-    if (!vars.empty()) {
-      hand_var_[s] = vars.front();
-      hand_max_[s] = std::max(1e-6, model.variable_limits(vars.front()).upper);
+  for (int s = 0; s < 2; ++s)
+    if (const auto v = hand_variable(model, frames_, s == 0 ? Side::kRight : Side::kLeft)) {
+      hand_var_[s] = *v;
+      hand_max_[s] = std::max(1e-6, model.variable_limits(*v).upper);
     }
-  }
   model_.link_poses(q_, link_poses_);
 }
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "hs/common/math.hpp"
+#include "hs/common/types.hpp"
 #include "hs/model/robot_model.hpp"
 
 #include <string>
@@ -100,5 +101,10 @@ struct ChainEnds {
 };
 std::optional<ChainEnds> named_chain(const FrameNames& frames, std::string_view name);
 inline constexpr std::string_view kChainNames[] = {"right_arm", "left_arm", "head"};
+
+/// The open/close variable of a hand: the moving joints below the link that side's handover frame
+/// is mounted on (the others mimic it). Nothing when there is none; all of them in `all`.
+std::optional<int> hand_variable(const RobotModel& model, const FrameNames& frames, Side side,
+                                 std::vector<int>* all = nullptr);
 
 }  // namespace hs
