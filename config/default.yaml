@@ -211,3 +211,28 @@ motion:
     speed: 0.4  # joint speed of the retreat [rad/s] range 0.01..3 (live)
     escape_radius: 0.25  # largest joint change the escape from a colliding start may make [rad] range 0..1 (live)
     ready_tolerance: 0.01  # the arm is in the ready pose when every joint is this close [rad] range 1e-04..0.2 (live)
+transfer:
+  force:
+    lowpass_order: 3  # Butterworth low-pass order range 1..8
+    lowpass_cutoff: 20  # -3 dB point of the force low-pass [Hz] range 1..200
+    rate: 100  # force processing rate [Hz] range 10..1000
+    sg_window: 13  # Savitzky-Golay window (odd) range 3..101
+    sg_order: 2  # Savitzky-Golay polynomial order range 1..6
+    threshold: 0.25  # force signal threshold [N/sample] range 0.01..10 (live)
+    carry_factor: 1.5  # threshold factor while the robot carries (a false trigger drops the object) range 1..5 (live)
+    arm_window: 30  # samples of the arm-motion average range 1..500
+    arm_offset: 0.5  # offset of the arm-motion term range 0..1 (live)
+    arm_gain: 1.5  # gain of the arm-motion term [s/rad] range 0..20 (live)
+    no_command_factor: 2  # arm term 0 after this many command durations without a command range 1..20 (live)
+    signal_offset: 0.5  # offset of the divisor of the force signal range 0.01..5 (live)
+    include_z: false  # the signal also takes the sensor's z force (along the hand); the thesis: x and y only (live)
+  visual:
+    hand_offset: [-0.03, 0.02, -0.06]  # shift of the tracked hand in the handover frame [m] range -0.3..0.3 (live)
+    distance: 0.04  # hand to handover frame distance that counts as near [m] range 0.005..0.3 (live)
+    consecutive: 20  # tracker updates in a row that must be near range 1..200 (live)
+    max_age: 0.5  # tracker data older than this is ignored [s] range 0.01..5 (live)
+  grasp:
+    receive_stiffness: 0.5  # finger stiffness when receiving range 0.05..1 (live)
+    verify_effort: 0.2  # finger resistance that verifies the grasp [Nm] range 0.001..2 (live)
+    verify_timeout: 3.5  # closing without resistance this long means no object [s] range 0.5..20 (live)
+    release_time: 1  # time for the giver's hand to open [s] range 0.1..10 (live)

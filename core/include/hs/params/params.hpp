@@ -7,6 +7,7 @@
 #include "hs/params/perception.hpp"
 #include "hs/params/prediction.hpp"
 #include "hs/params/sim.hpp"
+#include "hs/params/transfer.hpp"
 
 namespace hs {
 
@@ -17,6 +18,7 @@ struct Params {
   PerceptionParams perception;
   PredictionParams prediction;
   MotionParams motion;
+  TransferParams transfer;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -26,6 +28,7 @@ struct Params {
     v.group("perception", s.perception);
     v.group("prediction", s.prediction);
     v.group("motion", s.motion);
+    v.group("transfer", s.transfer);
   }
 };
 
