@@ -14,6 +14,7 @@ add_executable(handover-studio
   cmd_eval_otp.cpp
   cmd_predict.cpp
   cmd_reach_map.cpp
+  cmd_eval_transfer.cpp
   progress.cpp
 )
 find_package(glfw3 REQUIRED)

@@ -13,7 +13,6 @@
 #include "hs/viz/plot.hpp"
 #include "hs/viz/renderer.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -108,27 +107,17 @@ int reach_map(const Context& ctx, const ReachMapArgs& args) {
       for (double z : axis(-0.2, 0.8, args.step)) targets.push_back({Vec3(x, ys * y, z), {}});
 
   const int threads = args.threads > 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::atomic<std::size_t> next{0}, done{0};
   const auto start = std::chrono::steady_clock::now();
-  const auto worker = [&]() {
-    SelfCollisionChecker checker(model, params.model.collision);
-    if (args.carrying) checker.attach(held_object(model, params.model.frames, params.object, arm));
-    ReachTrialOptions options;
-    options.record = true;
-    for (std::size_t i; (i = next.fetch_add(1)) < targets.size();) {
-      targets[i].trial = run_reach_trial(model, params, db, checker, arm, targets[i].goal, model.zero_state(), options);
-      done.fetch_add(1);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
-  Progress progress("reach-map", static_cast<double>(targets.size()));
-  while (done.load() < targets.size()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    progress.update(static_cast<double>(done.load()));
-  }
-  for (auto& t : pool) t.join();
-  progress.finish();
+  run_parallel(targets.size(), threads, "reach-map", [&]() {
+    // one collision checker per thread (it keeps scratch state)
+    auto checker = std::make_shared<SelfCollisionChecker>(model, params.model.collision);
+    if (args.carrying) checker->attach(held_object(model, params.model.frames, params.object, arm));
+    return [&, checker](std::size_t i) {
+      ReachTrialOptions options;
+      options.record = true;
+      targets[i].trial = run_reach_trial(model, params, db, *checker, arm, targets[i].goal, model.zero_state(), options);
+    };
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // ---- figures -------------------------------------------------------------------------------

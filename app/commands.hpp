@@ -89,6 +89,8 @@ int predict(const Context& ctx, const PredictArgs& args);
 struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
 int eval_otp(const Context& ctx, const EvalArgs& args);
+/// `sweep`: repeat every trial with the force threshold scaled (the trade-off curve).
+int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep);
 
 // reach-map: the §7 reachability analysis of one arm
 struct ReachMapArgs {

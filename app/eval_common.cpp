@@ -1,11 +1,16 @@
 #include "eval_common.hpp"
 
+#include "progress.hpp"
+
 #include "hs/common/error.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <fstream>
 #include <numeric>
 #include <sstream>
+#include <thread>
 
 namespace hs::app {
 
@@ -87,6 +92,27 @@ void write_json(const std::filesystem::path& file, const nlohmann::json& j) {
   std::ofstream f(file);
   if (!f) throw InputError({file.string()}, "cannot write");
   f << j.dump(2) << "\n";
+}
+
+void run_parallel(std::size_t count, int threads, const std::string& label,
+                  const std::function<std::function<void(std::size_t)>()>& make_worker) {
+  const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0}, done{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n; ++t)
+    pool.emplace_back([&, job = make_worker()]() {
+      for (std::size_t k; (k = next.fetch_add(1)) < count;) {
+        job(k);
+        done.fetch_add(1);
+      }
+    });
+  Progress progress(label, static_cast<double>(count));
+  while (done.load() < count) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    progress.update(static_cast<double>(done.load()));
+  }
+  for (auto& t : pool) t.join();
+  progress.finish();
 }
 
 double median(std::vector<double> v) { return percentile(std::move(v), 50.0); }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,12 @@ JointTrajectory present_arm();
 /// Creates the output folder; throws InputError when it cannot.
 void prepare_out(const std::filesystem::path& out);
 void write_json(const std::filesystem::path& file, const nlohmann::json& j);
+
+/// Runs jobs 0..count-1 on `threads` worker threads (0: every core) with a progress bar labelled
+/// `label`. `make_worker` is called once per thread and returns that thread's job function (so a
+/// worker can own what is not thread-safe, e.g. a collision checker).
+void run_parallel(std::size_t count, int threads, const std::string& label,
+                  const std::function<std::function<void(std::size_t)>()>& make_worker);
 
 double median(std::vector<double> v);
 double percentile(std::vector<double> v, double p);  ///< p in [0, 100]

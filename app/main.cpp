@@ -137,6 +137,14 @@ int main(int argc, char** argv) {
   std::string evo_out = "out/eval-otp";
   add_eval_options(evo, evo_args, evo_out);
 
+  // eval-transfer
+  auto* evx = cli.add_subcommand("eval-transfer", "score the transfer triggers on the simulator (false / missed / late, latency, visual share)");
+  EvalArgs evx_args;
+  std::string evx_out = "out/eval-transfer";
+  bool evx_sweep = false;
+  add_eval_options(evx, evx_args, evx_out);
+  evx->add_flag("--sweep", evx_sweep, "also run every trial with the force threshold x 0.5 .. 3 (trade-off curve)");
+
   // reach-map
   auto* rmap = cli.add_subcommand("reach-map", "reachability of one arm (BT + AT from the zero pose to every grid target, thesis 7.3.1)");
   ReachMapArgs rmap_args;
@@ -221,6 +229,10 @@ int main(int argc, char** argv) {
     if (*evo) {
       evo_args.out = evo_out;
       return eval_otp(ctx, evo_args);
+    }
+    if (*evx) {
+      evx_args.out = evx_out;
+      return eval_transfer(ctx, evx_args, evx_sweep);
     }
     if (*rmap) {
       rmap_args.out = rmap_out;

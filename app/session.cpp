@@ -7,9 +7,7 @@ Session::Session(const RobotModel& model, const Params& params, const Scenario& 
     : model_(model),
       params_(params),
       world_(std::make_unique<SimWorld>(model, params, scenario, seed)),
-      perception_(model, params),
-      prediction_(model, params),
-      motion_(model, params, bt_directory) {}
+      stack_(model, params, bt_directory) {}
 
 void Session::tick() {
   const SensorBatch batch = world_->advance(world_->now() + tick_period());
@@ -17,21 +15,16 @@ void Session::tick() {
   std::optional<Iso3> carried;
   const auto holder = world_->object().holder;
   if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = world_->object().pose;
-  perception_.consume(batch, world_->now(), carried);
-  prediction_.consume(batch, perception_);
-  motion_.set_carrying(carried.has_value());
-  const Commands commands = motion_.step(world_->now(), perception_.scene_builder().joint_positions(), prediction_);
+  const Commands commands = stack_.step(world_->now(), batch, carried);
   if (!commands.empty()) world_->send(commands);
 }
 
 Scene Session::scene() const {
-  Scene s = perception_.scene(world_->now(), world_->name());
-  s.otp = prediction_.scene();
+  Scene s = stack_.scene(world_->now(), world_->name());
   // the OTP error against where the simulated person means to end the reach
   const HumanTruth& truth = world_->human().truth();
   if (s.otp.integrated_otp && truth.reach_start >= 0)
     s.signals.push_back({"OTP error (integrated vs the person's planned end) [m]", (*s.otp.integrated_otp - truth.planned_otp).norm(), 0.05});
-  motion_.fill(s);
   s.param_revision = revision_;
   add_simulator_truth(*world_, s);
   // until the behaviour exists, the person's simulated phase is shown
@@ -44,9 +37,7 @@ void Session::set_params(const Params& params, int revision) {
   params_ = params;
   revision_ = revision;
   world_->update_live_params(params);
-  perception_.set_params(params);
-  prediction_.set_params(params);
-  motion_.set_params(params);
+  stack_.set_params(params);
 }
 
 }  // namespace hs::app

@@ -7,9 +7,7 @@
 
 #include "hs/common/scene.hpp"
 #include "hs/sim/world.hpp"
-#include "hs/stack/perception_stage.hpp"
-#include "hs/stack/motion_stage.hpp"
-#include "hs/stack/prediction_stage.hpp"
+#include "hs/stack/handover_stack.hpp"
 
 #include <memory>
 
@@ -34,9 +32,11 @@ class Session {
   void send(const Commands& commands) { world_->send(commands); }
 
   const SimWorld& world() const { return *world_; }
-  const PerceptionStage& perception() const { return perception_; }
-  const PredictionStage& prediction() const { return prediction_; }
-  const MotionStage& motion() const { return motion_; }
+  const HandoverStack& stack() const { return stack_; }
+  const PerceptionStage& perception() const { return stack_.perception(); }
+  const PredictionStage& prediction() const { return stack_.prediction(); }
+  const MotionStage& motion() const { return stack_.motion(); }
+  const TransferStage& transfer() const { return stack_.transfer(); }
   const Params& params() const { return params_; }
   const RobotModel& model() const { return model_; }
 
@@ -44,9 +44,7 @@ class Session {
   const RobotModel& model_;
   Params params_;
   std::unique_ptr<SimWorld> world_;
-  PerceptionStage perception_;
-  PredictionStage prediction_;
-  MotionStage motion_;
+  HandoverStack stack_;
   int revision_ = 0;
 };
 

@@ -22,6 +22,8 @@ add_library(hs_core
   src/stack/prediction_stage.cpp
   src/stack/reach_trial.cpp
   src/stack/motion_stage.cpp
+  src/stack/transfer_stage.cpp
+  src/stack/handover_stack.cpp
   src/perception/self_filter.cpp
   src/perception/organized.cpp
   src/perception/pcl_stepper.cpp
@@ -32,6 +34,10 @@ add_library(hs_core
   src/motion/adaption.cpp
   src/motion/reach.cpp
   src/motion/retreat.cpp
+  src/transfer/filters.cpp
+  src/transfer/force_trigger.cpp
+  src/transfer/visual_trigger.cpp
+  src/transfer/transfer.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)

@@ -30,6 +30,17 @@ target_compile_definitions(hs_motion_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOUR
 hs_warnings(hs_motion_tests)
 gtest_discover_tests(hs_motion_tests DISCOVERY_TIMEOUT 60)
 
+# Transfer detection: filters, force and visual triggers, the transfer logic.
+add_executable(hs_transfer_tests
+  unit/transfer/filters_test.cpp
+  unit/transfer/trigger_test.cpp
+  unit/transfer/stack_test.cpp
+)
+target_link_libraries(hs_transfer_tests PRIVATE hs::core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hs_transfer_tests PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hs_warnings(hs_transfer_tests)
+gtest_discover_tests(hs_transfer_tests DISCOVERY_TIMEOUT 60)
+
 # The simulator: slower tests of whole simulated stretches.
 add_executable(hs_sim_tests
   unit/sim/jtc_test.cpp

@@ -285,6 +285,18 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
   EXPECT_NE(read_file(out + "/steps.csv").find("trial,t,tau,stage"), std::string::npos);
 }
 
+TEST(Cli, EvalTransferWritesSummaryCsvAndPlot) {
+  const std::string out = ::testing::TempDir() + "/hs_eval_transfer";
+  const Outcome r = run("eval-transfer --tasks 8 --persona naive --trials 1 --seed 44 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = read_file(out + "/summary.json");
+  for (const char* key : {"\"trials\": 1", "\"false_trigger_count\"", "\"missed_count\"", "\"median_latency_s\"",
+                          "\"visual_share\"", "\"per_task\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  EXPECT_NE(read_file(out + "/transfers.csv").find("trial,task,name,persona,seed,threshold_factor"), std::string::npos);
+  EXPECT_FALSE(read_file(out + "/transfer.png").empty());
+}
+
 TEST(Cli, ReachMapWritesItsSummaryCsvAndPlots) {
   const std::string out = ::testing::TempDir() + "/hs_reach_map";
   // a coarse grid (0.25 m: 3 x 5 x 5 targets) keeps the test short; the full map is 0.05 m

@@ -21,17 +21,13 @@ Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionSta
   const OtpPrediction& latest = prediction.latest();
   const bool initiated = prediction.initiated();
   if (!initiated && initiated_) {  // the handover was reset: back to the ready pose
-    reach_->stop();
     reached_for_handover_ = false;
-    if (reach_->commands_sent() > 0) {
-      retreat_ = retreat_planner_.plan(robot_q, db_.ready(Side::kRight), reach_->at_path(), params_.motion.retreat);
-      retreated_ = true;
-      if (retreat_.status == RetreatPlan::Status::kPlanned) out.trajectories.push_back(retreat_.trajectory);
-    }
+    if (!retreated_ && reach_->commands_sent() > 0) out = retreat(now, robot_q);
+    retreated_ = false;
   }
   // (re)try while the goal is out of reach: the OTP comes closer as the person reaches out
   const bool retry = reach_->status() == ReachStatus::kRejected && now - reach_->started() >= kRetryPeriod;
-  if (initiated && (!reached_for_handover_ || retry)) {
+  if (initiated && !retreated_ && (!reached_for_handover_ || retry)) {
     if (const auto goal = latest.best()) {
       reached_for_handover_ = true;
       root_in_world_ = model_.relative_pose(robot_q, torso_link_);
@@ -43,6 +39,16 @@ Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionSta
     if (auto cmd = reach_->step(now, robot_q, params_.motion)) out.trajectories.push_back(std::move(*cmd));
   }
   initiated_ = initiated;
+  return out;
+}
+
+Commands MotionStage::retreat(Seconds now, const VecX& robot_q) {
+  Commands out;
+  out.stamp = now;
+  reach_->stop();
+  retreat_ = retreat_planner_.plan(robot_q, db_.ready(Side::kRight), reach_->at_path(), params_.motion.retreat);
+  retreated_ = true;
+  if (retreat_.status == RetreatPlan::Status::kPlanned) out.trajectories.push_back(retreat_.trajectory);
   return out;
 }
 

@@ -26,6 +26,9 @@ class MotionStage {
   /// joints. Returns what to send now (possibly nothing).
   Commands step(Seconds now, const VecX& robot_q, const PredictionStage& prediction);
   void set_params(const Params& params) { params_ = params; }
+  /// Ends the reach and plans the way back to the ready pose (the transfer is done); the next reach
+  /// waits for the next handover.
+  Commands retreat(Seconds now, const VecX& robot_q);
   /// Whether the right hand holds the object: its geometry joins every collision check.
   void set_carrying(bool carrying);
 
@@ -43,7 +46,7 @@ class MotionStage {
   std::unique_ptr<Reach> reach_;
   RetreatPlanner retreat_planner_;
   RetreatPlan retreat_;
-  bool retreated_ = false;
+  bool retreated_ = false;  ///< this handover's retreat was planned
   int torso_link_ = -1;
   Iso3 root_in_world_ = Iso3::Identity();  ///< torso_upper when the reach started
   bool initiated_ = false;

@@ -1,0 +1,50 @@
+// The transfer stage of the stack: feeds the force trigger with the right wrist's F/T samples, the
+// arm's measured joints and the arm commands sent, the visual trigger with every tracked hand
+// position and the handover frame, and runs the transfer logic (open when giving; close softly and
+// verify when receiving; regrasp). Until the behaviour decides, a handover is monitored from the
+// start of the reach; the robot gives when it carries the object.
+#pragma once
+
+#include "hs/common/scene.hpp"
+#include "hs/stack/perception_stage.hpp"
+#include "hs/transfer/force_trigger.hpp"
+#include "hs/transfer/transfer.hpp"
+#include "hs/transfer/visual_trigger.hpp"
+
+namespace hs {
+
+class TransferStage {
+ public:
+  TransferStage(const RobotModel& model, const Params& params);
+
+  /// Starts monitoring a handover of the right hand; `giving`: the robot carries the object.
+  void start(Seconds now, bool giving);
+  void stop() { logic_.stop(); }
+  bool monitoring() const { return logic_.state() == TransferState::kMonitoring; }
+
+  /// One tick after the perception stage consumed `batch`; `sent` are the commands the stack sent
+  /// this tick (the arm motion the force signal is normalised by). Returns hand commands.
+  Commands step(Seconds now, const SensorBatch& batch, const PerceptionStage& perception, const Commands& sent,
+                bool operator_trigger);
+  void set_params(const Params& params);
+
+  /// The force signal and threshold, the visual distance, the state and the triggers.
+  void fill(Scene& scene) const;
+  const TransferLogic& logic() const { return logic_; }
+  const ForceTrigger& force() const { return force_; }
+  const VisualTrigger& visual() const { return visual_; }
+
+ private:
+  const RobotModel& model_;
+  Params params_;
+  KinematicChain arm_;
+  int handover_link_ = -1, hand_var_ = -1;
+  ForceTrigger force_;
+  VisualTrigger visual_;
+  TransferLogic logic_;
+  double hand_effort_ = 0, hand_closure_ = 0, hand_max_ = 1;
+  bool carrying_ = false;
+  std::size_t seen_history_ = 0;
+};
+
+}  // namespace hs

@@ -1,0 +1,62 @@
+// The transfer in the whole interim stack against the simulator: a person taking the object gets
+// it (no drop), and a closing that meets no object takes the regrasp path.
+#include "../model/model_fixture.hpp"
+
+#include "hs/sim/scenario.hpp"
+#include "hs/sim/world.hpp"
+#include "hs/stack/handover_stack.hpp"
+
+#include <gtest/gtest.h>
+
+namespace hs {
+namespace {
+
+struct StackRun {
+  std::vector<TransferTrigger> triggers;
+  int regrasps = 0, opens = 0, closes = 0;
+  bool dropped = false;
+  ObjectHolder holder = ObjectHolder::kRobot;
+};
+
+StackRun run(const std::string& task, PersonaChoice persona, std::uint64_t seed, Seconds until) {
+  const RobotModel& model = test::floka();
+  const Params params;
+  Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios" / task);
+  scenario.persona = persona;
+  SimWorld world(model, params, scenario, seed);
+  HandoverStack stack(model, params, std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory);
+  StackRun r;
+  while (world.now() < until) {
+    const SensorBatch b = world.advance(world.now() + 0.01);
+    std::optional<Iso3> carried;
+    if (world.object().holder == ObjectHolder::kRobot || world.object().holder == ObjectHolder::kBoth)
+      carried = world.object().pose;
+    const Commands c = stack.step(world.now(), b, carried);
+    for (const auto& h : c.hands) (h.action == HandCommand::Action::kOpen ? r.opens : r.closes) += 1;
+    if (!c.empty()) world.send(c);
+    r.dropped |= world.object().holder == ObjectHolder::kFalling;
+  }
+  r.triggers = stack.transfer().logic().triggers();
+  r.regrasps = stack.transfer().logic().regrasps();
+  r.holder = world.object().holder;
+  return r;
+}
+
+TEST(TransferInTheStack, APersonTakingTheObjectGetsItWithoutADrop) {
+  const StackRun r = run("task08_early_take.yaml", PersonaChoice::kNaive, 44, 9.0);
+  ASSERT_FALSE(r.triggers.empty()) << "the transfer was triggered";
+  EXPECT_EQ(r.opens, 1) << "the giving robot opened once";
+  EXPECT_FALSE(r.dropped);
+  EXPECT_EQ(r.holder, ObjectHolder::kHuman) << "the person has the object";
+}
+
+TEST(TransferInTheStack, AClosingThatMeetsNoObjectTakesTheRegraspPath) {
+  const StackRun r = run("task09_regrasp_give.yaml", PersonaChoice::kExpert, 53, 14.0);
+  ASSERT_GE(r.regrasps, 1);
+  EXPECT_GE(r.closes, 1);
+  EXPECT_GE(r.opens, r.regrasps) << "the hand reopens after every empty closing";
+  EXPECT_GE(r.triggers.size(), static_cast<std::size_t>(r.regrasps)) << "each new closing had its own trigger";
+}
+
+}  // namespace
+}  // namespace hs
