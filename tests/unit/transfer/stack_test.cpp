@@ -50,6 +50,41 @@ TEST(TransferInTheStack, APersonTakingTheObjectGetsItWithoutADrop) {
   EXPECT_EQ(r.holder, ObjectHolder::kHuman) << "the person has the object";
 }
 
+// The robot reaches out (its hand in the camera's view, the object in it) while the person still
+// stands with the hands down: the tracker works on the self-filtered cloud, so the visual trigger
+// never sees the robot's own hand near the handover frame.
+TEST(TransferInTheStack, TheVisualTriggerIgnoresTheRobotsOwnHand) {
+  const RobotModel& model = test::floka();
+  const Params params;
+  int checked = 0;
+  for (const std::uint64_t seed : {4u, 7u, 9u, 11u, 13u}) {
+    Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios/task02_random_take.yaml");
+    scenario.persona = PersonaChoice::kNaive;
+    SimWorld world(model, params, scenario, seed);
+    HandoverStack stack(model, params, std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory);
+    bool reached_out = false;
+    int tracked_updates = 0;
+    while (world.now() < 12.0) {
+      const HumanTruth& truth = world.human().truth();
+      if (truth.reach_start >= 0 && world.now() > truth.reach_start) break;  // the person starts to reach
+      const SensorBatch b = world.advance(world.now() + 0.01);
+      std::optional<Iso3> carried;
+      if (world.object().holder == ObjectHolder::kRobot) carried = world.object().pose;
+      const Commands c = stack.step(world.now(), b, carried);
+      if (!c.empty()) world.send(c);
+      reached_out |= stack.motion().reach().active();
+      if (stack.transfer().visual().distance()) ++tracked_updates;
+    }
+    // only seeds where the robot reached out and the tracker ran before the person reached count
+    if (!reached_out || tracked_updates == 0) continue;
+    ++checked;
+    EXPECT_FALSE(stack.transfer().visual().triggered_at()) << "seed " << seed;
+    EXPECT_FALSE(stack.transfer().visual().distance() && *stack.transfer().visual().distance() < 0.04)
+        << "seed " << seed << ": the tracked hand is the person's, not the robot's";
+  }
+  EXPECT_GE(checked, 2) << "the robot reached out before the person in some of the seeds";
+}
+
 TEST(TransferInTheStack, AClosingThatMeetsNoObjectTakesTheRegraspPath) {
   const StackRun r = run("task09_regrasp_give.yaml", PersonaChoice::kExpert, 53, 14.0);
   ASSERT_GE(r.regrasps, 1);
