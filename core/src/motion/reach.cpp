@@ -1,6 +1,7 @@
 #include "hs/motion/reach.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/motion/arm_validity.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -48,25 +49,20 @@ std::optional<JointTrajectory> Reach::start(Seconds now, const Vec3& goal, const
   const BaseTrajectory& bt = *base_trajectory();
   const KinematicChain& chain = db_.chain(arm_);
   // the whole joint path, from where the arm is through every waypoint, before anything moves
-  VecX check = robot_q;
+  const ArmValidity validity(chain, checker_, robot_q);
   VecX from = chain.extract(robot_q);
   double t = 0;
   for (const auto& point : bt.points) {
-    const double span = (point.q - from).cwiseAbs().maxCoeff();
-    const int n = std::max(1, static_cast<int>(std::ceil(span / p.bt.check_step)));
-    for (int k = 1; k <= n; ++k) {
-      const double s = static_cast<double>(k) / n;
-      chain.insert(from + s * (point.q - from), check);
-      if (checker_.in_collision(check)) {
-        const auto pairs = checker_.colliding_pairs(check);
-        std::ostringstream m;
-        m << "base trajectory '" << bt.name << "' would collide at " << t + s * point.duration << " s ("
-          << (pairs.empty() ? std::string("self-collision") : pairs.front().first + " - " + pairs.front().second)
-          << ")";
-        status_ = ReachStatus::kCollisionStop;
-        reason_ = m.str();
-        return std::nullopt;
-      }
+    double s = 0;
+    if (!validity.segment(from, point.q, p.bt.check_step, nullptr, &s)) {
+      const auto pairs = validity.colliding_pairs(from + s * (point.q - from));
+      std::ostringstream m;
+      m << "base trajectory '" << bt.name << "' would collide at " << t + s * point.duration << " s ("
+        << (pairs.empty() ? std::string("self-collision") : pairs.front().first + " - " + pairs.front().second)
+        << ")";
+      status_ = ReachStatus::kCollisionStop;
+      reason_ = m.str();
+      return std::nullopt;
     }
     from = point.q;
     t += point.duration;

@@ -2,10 +2,11 @@
 // nearest-free-state search), the straight joint-space line or OMPL's RRTConnect to the ready pose,
 // and the timing of the result. OMPL stays inside this file (core/CMakeLists.txt links it privately).
 //
-// Every motion check, OMPL's included, goes through one discretisation: a segment a -> b is valid
-// when the states a + (b - a) i / n, i = 1..n, n = ceil(max_j |b_j - a_j| / resolution), are valid.
-// So the path the planner returns passes the same check the caller (and the tests) apply.
+// Every motion check, OMPL's included, goes through ArmValidity's one discretisation, so the path
+// the planner returns passes the same check the caller (and the tests) apply.
 #include "hs/motion/retreat.hpp"
+
+#include "hs/motion/arm_validity.hpp"
 
 #include "hs/common/error.hpp"
 
@@ -72,48 +73,6 @@ std::string pair_names(const std::vector<LinkPair>& pairs) {
   return out;
 }
 
-// Validity of chain states with the rest of the robot fixed: a scratch copy of the robot's joint
-// vector whose chain part is overwritten per query (the other joints never change).
-class Validity {
- public:
-  Validity(const KinematicChain& chain, const SelfCollisionChecker& checker, const VecX& robot_q)
-      : chain_(chain), checker_(checker), robot_(robot_q) {}
-
-  bool state(const VecX& q) const {
-    if (!chain_.within_limits(q)) return false;
-    chain_.insert(q, robot_);
-    return !checker_.in_collision(robot_);
-  }
-
-  /// The states of a -> b after a, at `resolution` (see the file comment); a itself is not checked.
-  /// On failure `last_valid` (when given) is the fraction of the last valid step.
-  bool segment(const VecX& a, const VecX& b, double resolution, double* last_valid = nullptr) const {
-    const int n = steps(a, b, resolution);
-    for (int i = 1; i <= n; ++i) {
-      const VecX q = i == n ? b : VecX(a + (b - a) * (static_cast<double>(i) / n));
-      if (!state(q)) {
-        if (last_valid) *last_valid = static_cast<double>(i - 1) / n;
-        return false;
-      }
-    }
-    return true;
-  }
-
-  static int steps(const VecX& a, const VecX& b, double resolution) {
-    return std::max(1, static_cast<int>(std::ceil(max_abs_diff(a, b) / resolution - 1e-12)));
-  }
-
-  std::vector<LinkPair> colliding_pairs(const VecX& q) const {
-    chain_.insert(q, robot_);
-    return checker_.colliding_pairs(robot_);
-  }
-
- private:
-  const KinematicChain& chain_;
-  const SelfCollisionChecker& checker_;
-  mutable VecX robot_;
-};
-
 VecX to_vec(const ob::State* s, int dof) {
   const double* values = s->as<ob::RealVectorStateSpace::StateType>()->values;
   return Eigen::Map<const VecX>(values, dof);
@@ -123,7 +82,7 @@ VecX to_vec(const ob::State* s, int dof) {
 // Euclidean norm, which would sample different states than the final check).
 class ChainMotionValidator : public ob::MotionValidator {
  public:
-  ChainMotionValidator(ob::SpaceInformation* si, const Validity& validity, int dof, double resolution)
+  ChainMotionValidator(ob::SpaceInformation* si, const ArmValidity& validity, int dof, double resolution)
       : ob::MotionValidator(si), validity_(validity), dof_(dof), resolution_(resolution) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
@@ -144,7 +103,7 @@ class ChainMotionValidator : public ob::MotionValidator {
   }
 
  private:
-  const Validity& validity_;
+  const ArmValidity& validity_;
   int dof_;
   double resolution_;
 };
@@ -173,8 +132,9 @@ class SeededSimplifier : public og::PathSimplifier {
 };
 
 // One RRTConnect attempt from `from` to `to`; the simplified path (from first, to last) or nothing.
-std::optional<std::vector<VecX>> plan_with_ompl(const KinematicChain& chain, const Validity& validity, const VecX& from,
-                                                const VecX& to, const RetreatParams& params, std::uint_fast32_t seed) {
+std::optional<std::vector<VecX>> plan_with_ompl(const KinematicChain& chain, const ArmValidity& validity,
+                                                const VecX& from, const VecX& to, const RetreatParams& params,
+                                                std::uint_fast32_t seed) {
   const int dof = chain.dof();
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned int>(dof));
   ob::RealVectorBounds bounds(static_cast<unsigned int>(dof));
@@ -224,7 +184,7 @@ std::optional<std::vector<VecX>> plan_with_ompl(const KinematicChain& chain, con
 // Leaves a colliding start back along the recorded adaption path: the newest recorded states first,
 // until the first valid one, all within `escape_radius` (every joint) of the start. Returns the
 // states after the start (the walked-through colliding ones, then the valid one) or nothing.
-std::optional<std::vector<VecX>> escape_along_path(const KinematicChain& chain, const Validity& validity,
+std::optional<std::vector<VecX>> escape_along_path(const KinematicChain& chain, const ArmValidity& validity,
                                                    const VecX& start, std::span<const VecX> recorded,
                                                    double escape_radius) {
   std::vector<VecX> out;
@@ -247,7 +207,7 @@ std::optional<std::vector<VecX>> escape_along_path(const KinematicChain& chain, 
 // `escape_radius`; at each radius the direction to `toward`, the joint axes (both signs) and
 // kEscapeDirections seeded random directions, scaled to that radius and clamped to the limits. At
 // the first radius with valid candidates the closest one wins (max norm, then Euclidean).
-std::optional<VecX> escape_by_search(const KinematicChain& chain, const Validity& validity, const VecX& start,
+std::optional<VecX> escape_by_search(const KinematicChain& chain, const ArmValidity& validity, const VecX& start,
                                      const VecX& toward, double escape_radius, double resolution) {
   if (escape_radius <= 0) return std::nullopt;
   const int dof = chain.dof();
@@ -329,7 +289,7 @@ RetreatPlanner::RetreatPlanner(const KinematicChain& chain, std::string controll
 
 bool RetreatPlanner::valid(const VecX& robot_q, const VecX& chain_q) const {
   HS_ASSERT(chain_q.size() == chain_.dof(), "chain joint vector of the wrong size");
-  return Validity(chain_, checker_, robot_q).state(chain_q);
+  return ArmValidity(chain_, checker_, robot_q).state(chain_q);
 }
 
 RetreatPlan RetreatPlanner::plan(const VecX& robot_q, const VecX& ready, std::span<const VecX> adaption_path,
@@ -342,7 +302,7 @@ RetreatPlan RetreatPlanner::plan(const VecX& robot_q, const VecX& ready, std::sp
             "retreat parameters out of range");
   for (const int v : chain_.model_variables()) HS_ASSERT(v < robot_q.size(), "robot joint vector too short");
 
-  const Validity validity(chain_, checker_, robot_q);
+  const ArmValidity validity(chain_, checker_, robot_q);
   const VecX start = chain_.extract(robot_q);
   RetreatPlan plan;
   plan.path = {start};
