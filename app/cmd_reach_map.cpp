@@ -89,9 +89,9 @@ void render_3d(const Context& ctx, const RobotModel& model, const std::vector<Ta
 }  // namespace
 
 int reach_map(const Context& ctx, const ReachMapArgs& args) {
-  const Side arm = args.arm == "right" ? Side::kRight : args.arm == "left" ? Side::kLeft : Side::kRight;
   if (args.arm != "right" && args.arm != "left")
     throw InputError({"--arm"}, "'" + args.arm + "': expected right or left");
+  const Side arm = args.arm == "right" ? Side::kRight : Side::kLeft;
   if (!(args.step >= 0.01 && args.step <= 0.5)) throw InputError({"--step"}, "expected 0.01..0.5 m");
   if (args.threads < 0 || args.threads > 64) throw InputError({"--threads"}, "expected 0 (all cores) .. 64");
   prepare_out(args.out);
