@@ -42,7 +42,7 @@ struct Record {
 };
 
 Record run_trial(const RobotModel& model, const Params& base, const Trial& trial, double factor,
-                 const std::filesystem::path& bt_directory) {
+                 const std::filesystem::path& bt_directory, const std::filesystem::path& trace_file) {
   Record r;
   r.trial = trial;
   r.factor = factor;
@@ -54,9 +54,26 @@ Record run_trial(const RobotModel& model, const Params& base, const Trial& trial
   const int hf = model.require_link(params.model.frames.handover_right);
   const double end = std::min(trial.scenario.duration, 25.0);
   Seconds done_at = -1;
+  std::ofstream trace;
+  if (!trace_file.empty()) {
+    trace.open(trace_file);
+    if (!trace) throw std::runtime_error("eval-transfer: cannot write " + trace_file.string());
+    trace << "t,force_signal,force_threshold,arm_term,fx_filtered,fy_filtered,visual_distance,holder,"
+             "person_force_x,person_force_y,person_force_z,transfer_state\n";
+  }
   while (session.now() < end) {
     session.tick();
     const Seconds now = session.now();
+    if (trace) {
+      const ForceTrigger& f = session.transfer().force();
+      const Vec3 person = world.human().force_on_object();
+      const auto d = session.transfer().visual().distance();
+      trace << now << ',' << f.signal() << ',' << f.threshold(r.giving) << ',' << f.arm_term() << ','
+            << f.filtered_force().x() << ',' << f.filtered_force().y() << ',' << (d ? std::to_string(*d) : "") << ','
+            << kObjectHolderNames[static_cast<int>(world.object().holder)] << ',' << person.x() << ',' << person.y()
+            << ',' << person.z() << ',' << kTransferStateNames[static_cast<int>(session.transfer().logic().state())]
+            << '\n';
+    }
     const auto& triggers = session.transfer().logic().triggers();
     if (!r.trigger && !triggers.empty()) r.trigger = triggers.front();
     if (!r.contact) {
@@ -95,9 +112,10 @@ bool visual_cause(const Record& r) {
 
 }  // namespace
 
-int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep) {
+int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool trace) {
   const std::vector<Trial> trials = trial_matrix(ctx, args);
   prepare_out(args.out);
+  if (trace) std::filesystem::create_directories(args.out / "traces");
   const RobotModel model = load_robot(ctx);
   const auto bt_directory = ctx.resolve(ctx.params.motion.bt.directory);
 
@@ -111,7 +129,10 @@ int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep) {
   std::vector<Record> records(jobs.size());
   run_parallel(jobs.size(), 0, "eval-transfer", [&]() {
     return [&](std::size_t k) {
-      records[k] = run_trial(model, ctx.params, trials[jobs[k].first], jobs[k].second, bt_directory);
+      const bool traced = trace && jobs[k].second == 1.0;
+      const auto file = traced ? args.out / "traces" / ("trial_" + std::to_string(jobs[k].first) + ".csv")
+                               : std::filesystem::path{};
+      records[k] = run_trial(model, ctx.params, trials[jobs[k].first], jobs[k].second, bt_directory, file);
     };
   });
 
@@ -144,6 +165,22 @@ int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep) {
     j["median_latency_s"] = latency.empty() ? std::nan("") : median(latency);
     j["p90_latency_s"] = latency.empty() ? std::nan("") : percentile(latency, 90);
     j["visual_share"] = triggered > 0 ? static_cast<double>(visual) / triggered : 0.0;
+    // the detection latency distribution per trigger cause
+    nlohmann::json by_cause;
+    for (int c = 0; c < 4; ++c) {
+      std::vector<double> l;
+      for (const Record& r : records)
+        if (r.factor == factor && r.trigger && static_cast<int>(r.trigger->cause) == c && !r.false_trigger &&
+            std::isfinite(r.latency()))
+          l.push_back(r.latency());
+      if (l.empty()) continue;
+      by_cause[std::string(kTransferCauseNames[c])] = {{"count", l.size()},
+                                                       {"min_s", *std::min_element(l.begin(), l.end())},
+                                                       {"median_s", median(l)},
+                                                       {"p90_s", percentile(l, 90)},
+                                                       {"max_s", *std::max_element(l.begin(), l.end())}};
+    }
+    j["latency_by_cause"] = by_cause;
     // where the tracked hand is at contact, in the handover frame: minus this is the visual
     // trigger's hand offset that would bring it onto the frame
     std::vector<double> hx, hy, hz;

@@ -90,7 +90,8 @@ struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
 int eval_otp(const Context& ctx, const EvalArgs& args);
 /// `sweep`: repeat every trial with the force threshold scaled (the trade-off curve).
-int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep);
+/// `trace`: also write every trial's signals (at the configured threshold) to out/traces/.
+int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool trace);
 
 // reach-map: the §7 reachability analysis of one arm
 struct ReachMapArgs {

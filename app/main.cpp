@@ -144,6 +144,10 @@ int main(int argc, char** argv) {
   bool evx_sweep = false;
   add_eval_options(evx, evx_args, evx_out);
   evx->add_flag("--sweep", evx_sweep, "also run every trial with the force threshold x 0.5 .. 3 (trade-off curve)");
+  bool evx_trace = false;
+  evx->add_flag("--trace", evx_trace,
+                "write each trial's signals at 100 Hz to traces/trial_N.csv (force signal, threshold, arm term, "
+                "filtered forces, visual distance, holder, the person's force)");
 
   // reach-map
   auto* rmap = cli.add_subcommand("reach-map", "reachability of one arm (BT + AT from the zero pose to every grid target, thesis 7.3.1)");
@@ -232,7 +236,7 @@ int main(int argc, char** argv) {
     }
     if (*evx) {
       evx_args.out = evx_out;
-      return eval_transfer(ctx, evx_args, evx_sweep);
+      return eval_transfer(ctx, evx_args, evx_sweep, evx_trace);
     }
     if (*rmap) {
       rmap_args.out = rmap_out;

@@ -336,6 +336,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         // the taker holds the hand out and closes in on the object once it is within reach
         const double to_shoulder = (grip_target - body_.shoulder[static_cast<std::size_t>(side)]).norm();
         const bool reachable = to_shoulder < 0.97 * (upper_arm_ + forearm_ + hand_len_);
+        if (!grip_ && robot_holds) reach_to_ = grip_target;  // lean towards the offered object
         if (!grip_) {
           const Vec3 goal = reachable ? grip_target : truth_.planned_otp;
           const Vec3 step = (goal - palm_) * std::min(1.0, dt / 0.12);
@@ -434,20 +435,34 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
   }
 
   // push / pull while both hold
-  const bool both = grip_ && robot_holds;
+  // a giver who pushes presses the object into the robot's open hand as soon as it is there
+  pressing_ = giver_ && grip_ && !robot_holds && near_dist < p_.press_distance && truth_.phase == HumanPhase::kTransfer &&
+              (truth_.style == TransferStyle::kPush || truth_.style == TransferStyle::kEarly);
+  const bool both = grip_ && (robot_holds || pressing_);
+  if (!both) both_pp_since_ = -1;
+  else if (both_pp_since_ < 0) both_pp_since_ = t;
   double target_force = 0.0;
   if (both) {
     if (giver_ && truth_.style == TransferStyle::kPush) target_force = truth_.force;
     if (giver_ && truth_.style == TransferStyle::kEarly) target_force = truth_.force;
     if (!giver_ && (truth_.style == TransferStyle::kPull || truth_.style == TransferStyle::kEarly))
       target_force = -truth_.force;
+    // the other does not let go (or take): ease off briefly and tug again, harder each time
+    const int tug = static_cast<int>((t - both_pp_since_) / p_.retug_interval);
+    if (tug > 0 && target_force != 0.0) {
+      const bool easing = t - both_pp_since_ - tug * p_.retug_interval < p_.retug_pause;
+      const double harder = std::min(1.0 + p_.retug_gain * tug, p_.retug_max_factor);
+      target_force *= easing ? p_.retug_ease : harder;
+    }
   }
-  pp_force_ += (target_force - pp_force_) * std::min(1.0, dt / 0.15);
+  pp_force_ += (target_force - pp_force_) * std::min(1.0, dt / p_.force_rise_time);
   if (!both && std::abs(pp_force_) < 1e-3) pp_force_ = 0.0;
   force_ = Vec3::Zero();
+  press_ = Vec3::Zero();
   if (grip_) {
     const Vec3 to_person = unit_or(horizontal(body_.chest - object_c), Vec3::UnitX());
     force_ = support_ * object_mass_ * kGravity * Vec3::UnitZ() - pp_force_ * to_person;
+    if (pressing_) press_ = -pp_force_ * to_person;
   }
   curl_ += ((grip_ || closing_ ? 1.0 : 0.0) - curl_) * std::min(1.0, dt / 0.12);
   update_body(t, dt);

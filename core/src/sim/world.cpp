@@ -223,6 +223,10 @@ void SimWorld::sample_wrenches(Seconds t) {
       if (object_.holder == ObjectHolder::kBoth) f_obj += human_.force_on_object();
       force += f_obj;
       torque += (oc - sensor.translation()).cross(f_obj);
+    } else if (object_.holder == ObjectHolder::kHuman && in_grasp_region(side)) {
+      const Vec3 press = human_.press_on_robot();  // the offered object pressed into the open hand
+      force += press;
+      torque += (oc - sensor.translation()).cross(press);
     }
     bias_force_[s] += Vec3(ft_rng_.normal(), ft_rng_.normal(), ft_rng_.normal()) * ft.drift_force * sd;
     bias_torque_[s] += Vec3(ft_rng_.normal(), ft_rng_.normal(), ft_rng_.normal()) * ft.drift_torque * sd;

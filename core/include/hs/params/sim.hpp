@@ -176,8 +176,15 @@ struct SimHumanParams {
   double release_delay = 0.25;        // [s] until the giver lets go once the other holds
   double grasp_time = 0.25;           // [s] for the human hand to close on the object
   double gentle_pull = 0.6;           // [N] unprompted pulls stay below 40 % of the weight
-  double strong_force_min = 1.5;      // [N] pushes and deliberate pulls
-  double strong_force_max = 4.0;      // [N]
+  double strong_force_min = 3.0;      // [N] pushes and deliberate pulls (a tug)
+  double strong_force_max = 8.0;      // [N]
+  double force_rise_time = 0.05;      // [s] time constant of a push or pull building up (a tug)
+  double press_distance = 0.06;       // [m] a pushing giver presses the object into a robot hand this near
+  double retug_interval = 1.0;        // [s] a push or pull that did not work is repeated this often,
+  double retug_pause = 0.2;           // [s]   easing off this long first,
+  double retug_ease = 0.3;            // [1]   to this share of the force,
+  double retug_gain = 0.3;            // [1]   then harder by this share per repetition,
+  double retug_max_factor = 2.0;      // [1]   at most this times the first force
   double sway = 0.003;                // [m] physiological hand sway while holding still
   double patience = 20.0;             // [s] a person gives up after waiting this long
   double retract_duration = 0.9;      // [s]
@@ -222,6 +229,17 @@ struct SimHumanParams {
     v(s.gentle_pull, {.name = "gentle_pull", .unit = "N", .min = 0, .max = 5, .doc = "unprompted pull force"});
     v(s.strong_force_min, {.name = "strong_force_min", .unit = "N", .min = 0, .max = 20, .doc = "deliberate push/pull, lowest"});
     v(s.strong_force_max, {.name = "strong_force_max", .unit = "N", .min = 0, .max = 30, .doc = "deliberate push/pull, highest"});
+    v(s.force_rise_time, {.name = "force_rise_time", .unit = "s", .min = 0.01, .max = 2,
+                          .doc = "time constant of a push or pull building up (a tug)"});
+    v(s.press_distance, {.name = "press_distance", .unit = "m", .min = 0, .max = 0.3,
+                         .doc = "a pushing giver presses the object into a robot hand this near"});
+    v(s.retug_interval, {.name = "retug_interval", .unit = "s", .min = 0.2, .max = 10,
+                         .doc = "a push or pull that did not work is repeated this often"});
+    v(s.retug_pause, {.name = "retug_pause", .unit = "s", .min = 0, .max = 2, .doc = "easing off before each repetition"});
+    v(s.retug_ease, {.name = "retug_ease", .unit = "1", .min = 0, .max = 1, .doc = "share of the force while easing off"});
+    v(s.retug_gain, {.name = "retug_gain", .unit = "1", .min = 0, .max = 2, .doc = "each repetition this share harder"});
+    v(s.retug_max_factor, {.name = "retug_max_factor", .unit = "1", .min = 1, .max = 5,
+                           .doc = "repetitions at most this times the first force"});
     v(s.sway, {.name = "sway", .unit = "m", .min = 0, .max = 0.05, .doc = "hand sway while holding still"});
     v(s.patience, {.name = "patience", .unit = "s", .min = 1, .max = 600, .doc = "a person gives up after waiting this long"});
     v(s.retract_duration, {.name = "retract_duration", .unit = "s", .min = 0.2, .max = 5, .doc = "hand retraction time"});

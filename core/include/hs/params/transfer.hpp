@@ -21,7 +21,8 @@ struct ForceTriggerParams {
   double arm_gain = 1.5;           // [s/rad]
   double no_command_factor = 2.0;  // [1] the arm term is 0 when no command came for this x time_from_start
   double signal_offset = 0.5;      // [1] signal = |dF_xy| / (signal_offset + arm average)
-  bool include_z = false;          // also the sensor's z force (along the hand); the thesis used x, y
+  bool include_z = true;           // also the sensor's z force (along the hand); the thesis used x, y,
+                                   // but our BTs end with the hand pointing at the person: pulls act along z
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -45,7 +46,7 @@ struct ForceTriggerParams {
     v(s.signal_offset, {.name = "signal_offset", .unit = "1", .min = 0.01, .max = 5, .live = true,
                         .doc = "offset of the divisor of the force signal"});
     v(s.include_z, {.name = "include_z", .live = true,
-                    .doc = "the signal also takes the sensor's z force (along the hand); the thesis: x and y only"});
+                    .doc = "the signal also takes the sensor's z force (along the hand, where pulls act in our handover pose); the thesis: x and y only"});
   }
 };
 

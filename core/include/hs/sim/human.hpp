@@ -93,6 +93,9 @@ class SimHuman {
   Iso3 object_in_hand() const;
   /// Force the person applies to the object (world, N): support of its weight plus push or pull.
   Vec3 force_on_object() const { return force_; }
+  /// The push with which a giver presses the object into the robot's open hand (world, N; zero
+  /// when not pressing): the robot's wrist feels it before its fingers close.
+  Vec3 press_on_robot() const { return press_; }
 
   /// The grip point on an object at `object` for this person's hand (palm centre), given where the
   /// person stands.
@@ -144,6 +147,9 @@ class SimHuman {
   double lean_ = 0.0;             // forward bend of the upper body about the hips [rad]
   double support_ = 0.0;          // share of the object's weight the person carries
   double pp_force_ = 0.0;         // push (+) / pull (-) magnitude now
+  Seconds both_pp_since_ = -1;    // both hold the object since (the tugs count from here)
+  bool pressing_ = false;         // pushing the object into the robot's open hand
+  Vec3 press_ = Vec3::Zero();     // with this force (world) [N]
   Vec3 object_offset_ = Vec3::Zero();  // object centre relative to the palm while gripping (world axes)
   bool object_attached_to_robot_ = false;
   Iso3 last_object_ = Iso3::Identity();
