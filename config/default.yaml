@@ -92,8 +92,15 @@ sim:
     release_delay: 0.25  # giver lets go this long after the other holds [s] range 0..3
     grasp_time: 0.25  # human hand closing on the object [s] range 0.05..2
     gentle_pull: 0.6  # unprompted pull force [N] range 0..5
-    strong_force_min: 1.5  # deliberate push/pull, lowest [N] range 0..20
-    strong_force_max: 4  # deliberate push/pull, highest [N] range 0..30
+    strong_force_min: 3  # deliberate push/pull, lowest [N] range 0..20
+    strong_force_max: 8  # deliberate push/pull, highest [N] range 0..30
+    force_rise_time: 0.05  # time constant of a push or pull building up (a tug) [s] range 0.01..2
+    press_distance: 0.06  # a pushing giver presses the object into a robot hand this near [m] range 0..0.3
+    retug_interval: 1  # a push or pull that did not work is repeated this often [s] range 0.2..10
+    retug_pause: 0.2  # easing off before each repetition [s] range 0..2
+    retug_ease: 0.3  # share of the force while easing off range 0..1
+    retug_gain: 0.3  # each repetition this share harder range 0..2
+    retug_max_factor: 2  # repetitions at most this times the first force range 1..5
     sway: 0.003  # hand sway while holding still [m] range 0..0.05
     patience: 20  # a person gives up after waiting this long [s] range 1..600
     retract_duration: 0.9  # hand retraction time [s] range 0.2..5
@@ -225,7 +232,7 @@ transfer:
     arm_gain: 1.5  # gain of the arm-motion term [s/rad] range 0..20 (live)
     no_command_factor: 2  # arm term 0 after this many command durations without a command range 1..20 (live)
     signal_offset: 0.5  # offset of the divisor of the force signal range 0.01..5 (live)
-    include_z: false  # the signal also takes the sensor's z force (along the hand); the thesis: x and y only (live)
+    include_z: true  # the signal also takes the sensor's z force (along the hand, where pulls act in our handover pose); the thesis: x and y only (live)
   visual:
     hand_offset: [-0.03, 0.02, -0.06]  # shift of the tracked hand in the handover frame [m] range -0.3..0.3 (live)
     distance: 0.04  # hand to handover frame distance that counts as near [m] range 0.005..0.3 (live)
@@ -236,3 +243,55 @@ transfer:
     verify_effort: 0.2  # finger resistance that verifies the grasp [Nm] range 0.001..2 (live)
     verify_timeout: 3.5  # closing without resistance this long means no object [s] range 0.5..20 (live)
     release_time: 1  # time for the giver's hand to open [s] range 0.1..10 (live)
+gaze:
+  rate: 100  # gaze and head control rate [Hz] range 10..1000
+  pattern:
+    main:
+      mean: 1.4  # mean of the gaze duration Gaussian (before clamping) [s] range 0.05..10 (live)
+      sd: 1.3  # standard deviation of the gaze duration Gaussian [s] range 0..10 (live)
+      min: 0.5  # shortest gaze [s] range 0.05..10 (live)
+      max: 2.5  # longest gaze [s] range 0.05..20 (live)
+    sub:
+      mean: 0.77  # mean of the gaze duration Gaussian (before clamping) [s] range 0.05..10 (live)
+      sd: 0.58  # standard deviation of the gaze duration Gaussian [s] range 0..10 (live)
+      min: 0.27  # shortest gaze [s] range 0.05..10 (live)
+      max: 1.27  # longest gaze [s] range 0.05..20 (live)
+    transition: 0.5  # extra time per gaze for moving between targets [s] range 0..3 (live)
+    glance_chance: 1  # probability that a glance interrupts after a main gaze range 0..1 (live)
+    seed: 7  # seed of the gaze duration draws range 0..2147483647
+    history: 32  # past gaze entries kept for the Scene range 1..1000
+  relay:
+    min_duration: 0.5  # a gaze is held at least this long before the relay switches [s] range 0..5 (live)
+    stale_age: 0.5  # target positions older than this are dropped (neutral instead) [s] range 0.01..5 (live)
+    neutral: [2, 0, 0.3]  # neutral gaze point in the head base frame (head joints at zero) [m] range -10..10 (live)
+    search_yaw: 0.7  # yaw of the look-left / look-right points from the neutral point [rad] range 0..1.5 (live)
+  head:
+    eye_speed: 6  # eye speed limit (never above the URDF limit) [rad/s] range 0.1..20 (live)
+    eye_acceleration: 60  # eye acceleration limit [rad/s^2] range 1..500 (live)
+    neck_speed: 1.2  # neck speed limit (never above the URDF limit) [rad/s] range 0.05..10 (live)
+    neck_acceleration: 5  # neck acceleration limit [rad/s^2] range 0.1..100 (live)
+    neck_share: 1  # part of the gaze angle the neck takes once settled (the eyes keep the rest) range 0..1 (live)
+    neck_deadband: 0.08  # gaze shifts smaller than this move only the eyes [rad] range 0..0.5 (live)
+    lid_gain: 1  # lid angle per eye tilt angle range 0..1.3 (live)
+    lid_offset: 0  # lid angle at zero eye tilt [rad] range -0.8..0.8 (live)
+    command_horizon: 0.05  # time_from_start of the head commands [s] range 0.01..0.5 (live)
+    resync_error: 0.3  # measured head this far from the reference restarts the reference there [rad] range 0.01..3 (live)
+    limit_margin: 0.02  # goals stay this far inside the URDF position limits (servo overshoot never hits a stop) [rad] range 0..0.2 (live)
+behavior:
+  initiative: "human"  # who starts the reach (human: react to the onset; robot: proactive) (one of: human robot) (live)
+  approach_distance: 3  # a person this near starts the approach (social space) [m] range 0.5..10 (live)
+  interaction_distance: 1.2  # a person this near: hand tracking on, readiness motion (personal space) [m] range 0.3..3 (live)
+  leave_distance: 3.5  # a person beyond this has left [m] range 0.5..12 (live)
+  lost_timeout: 2  # no person track this long: the person has left [s] range 0.1..60 (live)
+  onset_timeout: 30  # waiting for the person to reach out, then idle [s] range 1..600 (live)
+  reach_timeout: 20  # reach and adapt without a transfer this long: retreat [s] range 1..600 (live)
+  transfer_timeout: 8  # a transfer that neither releases nor verifies: retreat [s] range 1..120 (live)
+  max_regrasps: 5  # empty closings before the robot gives up and retreats range 0..100 (live)
+  retreat_timeout: 10  # a retreat that does not arrive: hold (stuck) [s] range 1..120 (live)
+  ready_tolerance: 0.05  # every arm joint this close to the ready pose: retreat done [rad] range 0.001..0.5 (live)
+  torso_yaw_limit: 0.75  # torso turn towards the person, at most [rad] range 0..2 (live)
+  torso_pitch_min: -0.1  # torso tilt, lowest [rad] range -0.3..0.3 (live)
+  torso_pitch_max: 0.07  # torso tilt, highest [rad] range -0.3..0.3 (live)
+  torso_pitch_gain: 0.25  # torso tilt per metre of face height below the reference [rad/m] range 0..2 (live)
+  face_reference_height: 1.6  # face height that needs no torso tilt [m] range 0.5..2.5 (live)
+  torso_rate: 10  # torso orientation commands while approaching [Hz] range 0.5..100 (live)

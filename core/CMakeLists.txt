@@ -38,6 +38,9 @@ add_library(hs_core
   src/transfer/force_trigger.cpp
   src/transfer/visual_trigger.cpp
   src/transfer/transfer.cpp
+  src/gaze/gaze.cpp
+  src/gaze/head_controller.cpp
+  src/behavior/behavior.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)

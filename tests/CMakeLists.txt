@@ -55,6 +55,17 @@ hs_test_suite(hs_perception_tests LIBS hs::core SOURCES
   unit/perception/keypoint_detector_test.cpp
 )
 
+# The handover behaviour: the state machine on scripted inputs.
+hs_test_suite(hs_behavior_tests LIBS hs::core SOURCES
+  unit/behavior/behavior_test.cpp
+)
+
+# Gaze: the Table 6.1 pattern, the gaze relay, the head controller in the simulated robot.
+hs_test_suite(hs_gaze_tests LIBS hs::core SOURCES
+  unit/gaze/gaze_test.cpp
+  unit/gaze/head_test.cpp
+)
+
 # viz/ and mr_bridge/ units; GL tests are named Gl* and skip without a context.
 hs_test_suite(hs_viz_mr_tests LIBS hs::viz hs::mr SOURCES
   unit/viz/image_test.cpp

@@ -2,6 +2,8 @@
 // HANDOVER.md. Parameters are not state: they change only between ticks, with a revision number.
 #pragma once
 
+#include "hs/params/behavior.hpp"
+#include "hs/params/gaze.hpp"
 #include "hs/params/model.hpp"
 #include "hs/params/motion.hpp"
 #include "hs/params/perception.hpp"
@@ -19,6 +21,8 @@ struct Params {
   PredictionParams prediction;
   MotionParams motion;
   TransferParams transfer;
+  GazeParams gaze;
+  BehaviorParams behavior;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -29,6 +33,8 @@ struct Params {
     v.group("prediction", s.prediction);
     v.group("motion", s.motion);
     v.group("transfer", s.transfer);
+    v.group("gaze", s.gaze);
+    v.group("behavior", s.behavior);
   }
 };
 
