@@ -41,6 +41,7 @@ add_library(hs_core
   src/gaze/gaze.cpp
   src/gaze/head_controller.cpp
   src/behavior/behavior.cpp
+  src/gesture/gestures.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)

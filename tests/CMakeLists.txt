@@ -90,3 +90,8 @@ endif()
 hs_test_suite(hs_cli_tests SOURCES integration/cli_test.cpp)
 target_compile_definitions(hs_cli_tests PRIVATE HS_EXE="$<TARGET_FILE:handover-studio>")
 add_dependencies(hs_cli_tests handover-studio)
+
+# Gestures: second-arm gestures, grabbing and readiness motions in the simulated robot.
+hs_test_suite(hs_gesture_tests LIBS hs::core SOURCES
+  unit/gesture/gesture_test.cpp
+)

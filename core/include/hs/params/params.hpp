@@ -4,6 +4,7 @@
 
 #include "hs/params/behavior.hpp"
 #include "hs/params/gaze.hpp"
+#include "hs/params/gesture.hpp"
 #include "hs/params/model.hpp"
 #include "hs/params/motion.hpp"
 #include "hs/params/perception.hpp"
@@ -23,6 +24,7 @@ struct Params {
   TransferParams transfer;
   GazeParams gaze;
   BehaviorParams behavior;
+  GestureParams gesture;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -35,6 +37,7 @@ struct Params {
     v.group("transfer", s.transfer);
     v.group("gaze", s.gaze);
     v.group("behavior", s.behavior);
+    v.group("gesture", s.gesture);
   }
 };
 
