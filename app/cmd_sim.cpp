@@ -1,5 +1,6 @@
 #include "commands.hpp"
 #include "progress.hpp"
+#include "session.hpp"
 
 #include "hs/model/robot_model.hpp"
 #include "hs/sim/world.hpp"
@@ -7,6 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -46,7 +48,8 @@ int sim(const Context& ctx, const SimArgs& args) {
   Scenario scenario = load_scenario(ctx.resolve(args.scenario));
   if (args.duration) scenario.duration = *args.duration;
   const std::uint64_t seed = args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed);
-  SimWorld world(model, ctx.params, scenario, seed);
+  Session session(model, ctx.params, scenario, seed, ctx.resolve(ctx.params.motion.bt.directory));
+  const SimWorld& world = session.world();
 
   std::printf("scenario   %s (task %d): %s\n", scenario.name.c_str(), scenario.task, scenario.description.c_str());
   const HumanTruth& h = world.human().truth();
@@ -58,11 +61,10 @@ int sim(const Context& ctx, const SimArgs& args) {
 
   long joints = 0, wrenches = 0, clouds = 0, skeletons = 0, faces = 0, people = 0;
   double points = 0;
-  const double step = 0.01;  // the stack's tick
   Progress progress("sim", scenario.duration);
   const auto start = std::chrono::steady_clock::now();
   while (!world.finished()) {
-    const SensorBatch b = world.advance(world.now() + step);
+    const SensorBatch& b = session.tick();
     joints += static_cast<long>(b.joints.size());
     wrenches += static_cast<long>(b.wrenches.size());
     skeletons += static_cast<long>(b.skeletons.size());
@@ -78,7 +80,14 @@ int sim(const Context& ctx, const SimArgs& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::printf("\nTIMELINE\n");
-  for (const auto& e : world.events()) std::printf("  %7.3f s  %s\n", e.t, e.what.c_str());
+  // the simulator's events and the robot's phase transitions, in time order
+  std::vector<std::pair<Seconds, std::string>> timeline;
+  for (const auto& e : world.events()) timeline.emplace_back(e.t, e.what);
+  for (const auto& t : session.stack().behavior().transitions())
+    timeline.emplace_back(t.t, "robot: " + std::string(to_string(t.from)) + " -> " + std::string(to_string(t.to)) + " (" +
+                                   std::string(to_string(t.cause)) + (t.detail.empty() ? "" : ": " + t.detail) + ")");
+  std::stable_sort(timeline.begin(), timeline.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [t, what] : timeline) std::printf("  %7.3f s  %s\n", t, what.c_str());
   std::printf("\nPERSON     stopped at %.2f m (t %.2f s); reach %.2f..%.2f s, planned OTP (%.3f, %.3f, %.3f) m\n",
               h.stop_distance, h.stop_time, h.reach_start, h.reach_end, h.planned_otp.x(), h.planned_otp.y(),
               h.planned_otp.z());

@@ -2,21 +2,31 @@
 
 namespace hs::app {
 
+namespace {
+/// The operator sets the HType of a trial; in the simulator the scenario says who has the initiative.
+Params with_scenario(Params params, const Scenario& scenario) {
+  params.behavior.initiative = behavior_initiative(scenario.initiative);
+  return params;
+}
+}  // namespace
+
 Session::Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed,
                  const std::filesystem::path& bt_directory)
     : model_(model),
       params_(params),
       world_(std::make_unique<SimWorld>(model, params, scenario, seed)),
-      stack_(model, params, bt_directory) {}
+      stack_(model, with_scenario(params, scenario), bt_directory) {}
 
-void Session::tick() {
-  const SensorBatch batch = world_->advance(world_->now() + tick_period());
-  // the object the robot carries (until the behaviour tracks its own grasp, from the simulator)
+const SensorBatch& Session::tick() {
+  batch_ = world_->advance(world_->now() + tick_period());
+  const SensorBatch& batch = batch_;
+  // the object the robot carries (the Source's grasp state)
   std::optional<Iso3> carried;
   const auto holder = world_->object().holder;
   if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = world_->object().pose;
   const Commands commands = stack_.step(world_->now(), batch, carried);
   if (!commands.empty()) world_->send(commands);
+  return batch_;
 }
 
 Scene Session::scene() const {
@@ -27,8 +37,6 @@ Scene Session::scene() const {
     s.signals.push_back({"OTP error (integrated vs the person's planned end) [m]", (*s.otp.integrated_otp - truth.planned_otp).norm(), 0.05});
   s.param_revision = revision_;
   add_simulator_truth(*world_, s);
-  // until the behaviour exists, the person's simulated phase is shown
-  s.phase = std::string(kHumanPhaseNames[static_cast<int>(world_->human().truth().phase)]);
   for (const auto& e : world_->events()) s.phase_history.push_back({e.t, "", e.what, "simulator"});
   return s;
 }
@@ -37,7 +45,7 @@ void Session::set_params(const Params& params, int revision) {
   params_ = params;
   revision_ = revision;
   world_->update_live_params(params);
-  stack_.set_params(params);
+  stack_.set_params(with_scenario(params, world_->scenario()));
 }
 
 }  // namespace hs::app

@@ -19,8 +19,8 @@ class Session {
   Session(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed,
           const std::filesystem::path& bt_directory);
 
-  /// One tick of the stack (10 ms).
-  void tick();
+  /// One tick of the stack (10 ms); returns what the sensors delivered in it.
+  const SensorBatch& tick();
   Seconds now() const { return world_->now(); }
   bool finished() const { return world_->finished(); }
   double tick_period() const { return 0.01; }
@@ -45,6 +45,7 @@ class Session {
   Params params_;
   std::unique_ptr<SimWorld> world_;
   HandoverStack stack_;
+  SensorBatch batch_;
   int revision_ = 0;
 };
 

@@ -16,6 +16,7 @@ model:
     padding: 0.005  # inflation of every collision shape [m] range 0..0.05
     allow_colliding_at_zero: true  # skip link pairs that already touch at the zero pose
     allowed_pairs: []  # extra link pairs never checked, as "a:b"
+    internal_subtrees: ["handmount_right", "handmount_left"]  # links below each of these are not checked against each other (the hands)
 object:
   length: 0.18  # object length [m] range 0.02..0.6
   radius: 0.025  # object radius [m] range 0.005..0.15
@@ -277,10 +278,51 @@ gaze:
     command_horizon: 0.05  # time_from_start of the head commands [s] range 0.01..0.5 (live)
     resync_error: 0.3  # measured head this far from the reference restarts the reference there [rad] range 0.01..3 (live)
     limit_margin: 0.02  # goals stay this far inside the URDF position limits (servo overshoot never hits a stop) [rad] range 0..0.2 (live)
+gesture:
+  second_arm:
+    kind: "c_low"  # second-arm gesture taken at the start of a handover (one of: c_low c_high none) (live)
+    rate: 100  # gesture cycles per second [Hz] range 10..1000
+    command_duration: 0.25  # time_from_start of each gesture command [s] range 0.02..2 (live)
+    low_offset: 0.15  # free hand this far below the object centre when presenting [m] range 0..0.5 (live)
+    high_offset: 0.16  # free hand this far above the object centre when protecting (c_high) [m] range 0..0.5 (live)
+    pass_offset: [0, 0.2, 0]  # via point beside the object (arm root frame) when the hand crosses its height [m] range -0.5..0.5 (live)
+    pass_tolerance: 0.05  # the via point counts as passed this close [m] range 0.005..0.3 (live)
+    pass_timeout: 2.5  # go on to the goal after this long heading for the via point [s] range 0.1..20 (live)
+    protect_hold: 0.6  # c_high protects this long above the object before presenting [s] range 0..10 (live)
+    protect_timeout: 3.5  # c_high presents at the latest this long after the start [s] range 0.1..30 (live)
+    arrive_tolerance: 0.04  # a gesture target counts as reached this close [m] range 0.005..0.3 (live)
+    convergence_rate: 3  # share of the remaining distance to the goal posture closed per second [1/s] range 0.1..50 (live)
+    damping: 0.1  # lambda of the damped least squares (eq 7.5) range 1e-04..2 (live)
+    rotation_weight: 0.3  # weight of the palm direction against the hand position range 0..1 (live)
+    palm_normal: [0, -1, 0]  # direction out of the free palm in its handover frame range -1..1
+    elbow_bend: 1.2  # elbow flexion of the bent-elbow IK seeds of the goal posture [rad] range 0..2.3 (live)
+    ik_iterations: 60  # IK iterations per seed when a new target gets its goal posture range 1..5000 (live)
+    ik_refine: 2  # IK iterations per cycle that follow a moving target range 0..100 (live)
+    clearance: 0.01  # the free arm is pushed away from the robot and the object below this distance [m] range 0..0.3 (live)
+    influence: 0.06  # below this distance the free arm's approach is slowed (velocity damper) [m] range 0..0.5 (live)
+    clearance_gain: 4  # the gap to the closest part may shrink at gain * (gap - clearance) [1/s] range 0..50 (live)
+    speed_fraction: 0.7  # joint speed clamp of the gesture as a share of each joint's URDF limit range 0.01..1 (live)
+    max_acceleration: 2  # joint acceleration limit of the gesture reference [rad/s^2] range 0.05..50 (live)
+    neutral_tolerance: 0.01  # the free arm is neutral when every joint is this close [rad] range 1e-04..0.2 (live)
+  grabbing:
+    open_at: 0  # reach progress at which the receiving hand opens range 0..1 (live)
+    grab_at: 0.3  # reach progress at which the grab in the air starts range 0..1 (live)
+    ready_at: 0.9  # reach progress from which the hand is held open, ready to close range 0..1 (live)
+    grabs: 1  # small grabs in the air range 0..5 (live)
+    grab_closure: 0.2  # share of the full hand closure of each grab range 0.01..0.8 (live)
+    grab_hold: 0.15  # a grab holds its closure this long before reopening [s] range 0..2 (live)
+    grab_pause: 0.2  # open pause between two grabs [s] range 0..2 (live)
+    hand_time: 2.4  # the hand's full open-to-closed time at the gesture's finger stiffness [s] range 0.2..10
+    stiffness: 1  # finger stiffness of the grabbing gesture range 0.05..1 (live)
+  readiness:
+    shoulder_lift: 0.12  # shoulder flexion added at the top of the readiness motion [rad] range -0.5..0.5 (live)
+    elbow_lift: 0.3  # elbow flexion added at the top of the readiness motion [rad] range -0.8..0.8 (live)
+    duration: 1.8  # duration of the readiness motion, up and back [s] range 0.2..10 (live)
+    joint_speed_limit: 0.5  # peak joint speed of the readiness motion (never above the URDF limit) [rad/s] range 0.01..3 (live)
+    check_step: 0.02  # joint-space spacing of the readiness motion's collision check [rad] range 0.001..0.2 (live)
 behavior:
   initiative: "human"  # who starts the reach (human: react to the onset; robot: proactive) (one of: human robot) (live)
   approach_distance: 3  # a person this near starts the approach (social space) [m] range 0.5..10 (live)
-  interaction_distance: 1.2  # a person this near: hand tracking on, readiness motion (personal space) [m] range 0.3..3 (live)
   leave_distance: 3.5  # a person beyond this has left [m] range 0.5..12 (live)
   lost_timeout: 2  # no person track this long: the person has left [s] range 0.1..60 (live)
   onset_timeout: 30  # waiting for the person to reach out, then idle [s] range 1..600 (live)

@@ -23,6 +23,7 @@ add_library(hs_core
   src/stack/reach_trial.cpp
   src/stack/motion_stage.cpp
   src/stack/transfer_stage.cpp
+  src/stack/gaze_stage.cpp
   src/stack/handover_stack.cpp
   src/perception/self_filter.cpp
   src/perception/organized.cpp
@@ -40,8 +41,8 @@ add_library(hs_core
   src/transfer/transfer.cpp
   src/gaze/gaze.cpp
   src/gaze/head_controller.cpp
-  src/behavior/behavior.cpp
   src/gesture/gestures.cpp
+  src/behavior/behavior.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)

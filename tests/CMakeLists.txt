@@ -66,6 +66,11 @@ hs_test_suite(hs_gaze_tests LIBS hs::core SOURCES
   unit/gaze/head_test.cpp
 )
 
+# Gestures: second-arm gestures, grabbing and readiness motions in the simulated robot.
+hs_test_suite(hs_gesture_tests LIBS hs::core SOURCES
+  unit/gesture/gesture_test.cpp
+)
+
 # viz/ and mr_bridge/ units; GL tests are named Gl* and skip without a context.
 hs_test_suite(hs_viz_mr_tests LIBS hs::viz hs::mr SOURCES
   unit/viz/image_test.cpp
@@ -90,8 +95,3 @@ endif()
 hs_test_suite(hs_cli_tests SOURCES integration/cli_test.cpp)
 target_compile_definitions(hs_cli_tests PRIVATE HS_EXE="$<TARGET_FILE:handover-studio>")
 add_dependencies(hs_cli_tests handover-studio)
-
-# Gestures: second-arm gestures, grabbing and readiness motions in the simulated robot.
-hs_test_suite(hs_gesture_tests LIBS hs::core SOURCES
-  unit/gesture/gesture_test.cpp
-)

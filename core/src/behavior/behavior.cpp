@@ -35,15 +35,17 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
       if (in.emergency_release && !in.emergency_stop) abandon(TransitionCause::kEmergencyRelease);
       break;
     case HandoverPhase::kIdle:
+      // after a handover the same person is not approached again until they went away
+      if (awaiting_departure_ && (!in.person_distance || *in.person_distance > p_.leave_distance))
+        awaiting_departure_ = false;
       if (in.operator_start) go(now, HandoverPhase::kBaseReach, TransitionCause::kOperator, "start");
-      else if (in.person_distance && *in.person_distance <= p_.approach_distance)
+      else if (!awaiting_departure_ && in.person_distance && *in.person_distance <= p_.approach_distance)
         go(now, HandoverPhase::kApproach, TransitionCause::kPersonNear);
       break;
     case HandoverPhase::kApproach:
       if (in.operator_start) go(now, HandoverPhase::kBaseReach, TransitionCause::kOperator, "start");
       else if (person_left(in)) go(now, HandoverPhase::kIdle, TransitionCause::kPersonLeft);
-      else if (in.person_distance && *in.person_distance <= p_.interaction_distance)
-        go(now, HandoverPhase::kBaseReach, TransitionCause::kPersonNear);
+      else if (in.person_engaged) go(now, HandoverPhase::kBaseReach, TransitionCause::kPersonNear);
       break;
     case HandoverPhase::kBaseReach:
       if (in.operator_start) proactive_ = true;  // reach now, to the static OTP if nobody reached out
@@ -75,7 +77,10 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
       }
       break;
     case HandoverPhase::kRetreat:
-      if (!entered_ && in.arm_at_ready) go(now, HandoverPhase::kIdle, TransitionCause::kAtReady);
+      if (!entered_ && in.arm_at_ready) {
+        awaiting_departure_ = true;
+        go(now, HandoverPhase::kIdle, TransitionCause::kAtReady);
+      }
       else if (in.retreat_safe_stop) go(now, HandoverPhase::kHeld, TransitionCause::kSafeStop, in.retreat_reason);
       else if (now - since_ > p_.retreat_timeout) go(now, HandoverPhase::kHeld, TransitionCause::kTimeout, "retreat");
       break;
@@ -97,21 +102,25 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
       regrasps_ = 0;
       giving_ = in.robot_carries;
       proactive_ = p_.initiative == BehaviorInitiative::kRobot || cause == TransitionCause::kOperator;
-      d.start_monitoring = true;
+      monitoring_ = false;
+      d.new_handover = true;
       d.readiness_motion = cause == TransitionCause::kPersonNear;
     }
   }
   if (!handover && phase_ != HandoverPhase::kStopped && phase_ != HandoverPhase::kHeld) giving_ = in.robot_carries;
   d.track_hands = handover;
-  d.monitor = handover;
   d.reach = handover && (in.onset || proactive_ || in.reach_base || in.reach_adapting);
+  // the triggers are watched from the start of the reach (before it the torso may still turn)
+  if (d.reach && !monitoring_) d.start_monitoring = monitoring_ = true;
+  d.monitor = handover && monitoring_;
   d.proactive = proactive_ && in.static_otp;
   d.start_retreat = entered_ && phase_ == HandoverPhase::kRetreat;
   d.hold = phase_ == HandoverPhase::kStopped || phase_ == HandoverPhase::kHeld;
   d.operator_trigger = operator_trigger;
 
   // turn towards the person while approaching and reaching (thesis 9.2.2)
-  const bool orient = phase_ == HandoverPhase::kApproach || phase_ == HandoverPhase::kBaseReach;
+  // (only then: a turning torso shakes the hand the force trigger watches)
+  const bool orient = phase_ == HandoverPhase::kApproach;
   if (orient && in.person_bearing && now - last_torso_ >= 1.0 / p_.torso_rate) {
     d.torso_yaw = std::clamp(*in.person_bearing, -p_.torso_yaw_limit, p_.torso_yaw_limit);
     const double face = in.face_height.value_or(p_.face_reference_height);

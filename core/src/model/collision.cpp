@@ -146,6 +146,19 @@ SelfCollisionChecker::SelfCollisionChecker(const RobotModel& model, const Collis
     allowed.emplace(std::min(a, b), std::max(a, b));
   }
 
+  // every link below an internal subtree's root (the root too) gets that subtree's number
+  std::vector<int> subtree_of(links.size(), -1);
+  for (std::size_t k = 0; k < params.internal_subtrees.size(); ++k) {
+    std::vector<int> stack{model.require_link(params.internal_subtrees[k])};
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      subtree_of[static_cast<std::size_t>(l)] = static_cast<int>(k);
+      for (int j : links[static_cast<std::size_t>(l)].child_joints)
+        stack.push_back(model.joints()[static_cast<std::size_t>(j)].child_link);
+    }
+  }
+
   // candidate pairs, then (optionally) drop those that touch at the zero pose
   impl_->update(model.zero_state());
   for (std::size_t a = 0; a < links.size(); ++a) {
@@ -153,6 +166,7 @@ SelfCollisionChecker::SelfCollisionChecker(const RobotModel& model, const Collis
       if (per_link[a].empty() || per_link[b].empty()) continue;
       if (model.adjacent(static_cast<int>(a), static_cast<int>(b))) continue;
       if (allowed.count({static_cast<int>(a), static_cast<int>(b)})) continue;
+      if (subtree_of[a] >= 0 && subtree_of[a] == subtree_of[b]) continue;
       std::vector<Impl::Pair> pairs;
       for (auto ea : per_link[a])
         for (auto eb : per_link[b]) pairs.push_back({ea, eb});

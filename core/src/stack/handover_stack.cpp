@@ -1,5 +1,8 @@
 #include "hs/stack/handover_stack.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace hs {
 
 namespace {
@@ -10,35 +13,172 @@ void append(Commands& to, const Commands& from) {
 }  // namespace
 
 HandoverStack::HandoverStack(const RobotModel& model, const Params& params, const std::filesystem::path& bt_directory)
-    : perception_(model, params), prediction_(model, params), motion_(model, params, bt_directory), transfer_(model, params) {}
+    : model_(model),
+      params_(params),
+      perception_(model, params),
+      prediction_(model, params),
+      motion_(model, params, bt_directory),
+      transfer_(model, params),
+      gaze_(model, params),
+      behavior_(params.behavior),
+      hand_left_link_(model.require_link(params.model.frames.handover_left)),
+      hand_right_link_(model.require_link(params.model.frames.handover_right)) {
+  // the torso's own joints (yaw, then pitch; the coupled hip joint mimics the pitch)
+  const KinematicChain body = model.chain(params.model.frames.base, params.model.frames.torso_upper);
+  for (int v : body.model_variables()) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(model.variable_joints()[static_cast<std::size_t>(v)])];
+    if (j.type == JointType::kRevolute) {
+      torso_vars_.push_back(v);
+      torso_joints_.push_back(model.variable_names()[static_cast<std::size_t>(v)]);
+    }
+  }
+}
+
+BehaviorInputs HandoverStack::behavior_inputs(Seconds now, bool carrying, bool regrasp, const OperatorInput& op) const {
+  BehaviorInputs in;
+  in.now = now;
+  if (person_ && now - person_->stamp <= params_.behavior.lost_timeout) {
+    in.person_distance = perception_.person_distance();
+    in.person_bearing = std::atan2(person_->position.y(), person_->position.x());
+  }
+  if (face_ && now - face_->stamp <= params_.behavior.lost_timeout) in.face_height = face_->position.z();
+  in.person_engaged = perception_.started_at().has_value();
+  in.robot_carries = carrying;
+  const OtpPrediction& latest = prediction_.latest();
+  in.onset = prediction_.initiated() && latest.reaching;
+  in.static_otp = prediction_.initiated() && latest.static_otp.has_value();
+  const Reach& r = motion_.reach();
+  in.reach_base = r.status() == ReachStatus::kBaseTrajectory;
+  in.reach_adapting = r.status() == ReachStatus::kAdapting || r.status() == ReachStatus::kReached;
+  in.reach_reached = r.status() == ReachStatus::kReached;
+  in.reach_failed = r.status() == ReachStatus::kCollisionStop || r.status() == ReachStatus::kTimeout;
+  if (in.reach_failed) in.reach_reason = std::string(to_string(r.status())) + ": " + r.reason();
+  // the transfer logic's newest trigger while its outcome is pending or done
+  const TransferLogic& logic = transfer_.logic();
+  const TransferState ts = logic.state();
+  const bool triggered = ts == TransferState::kReleasing || ts == TransferState::kGrasping ||
+                         ts == TransferState::kReleased || ts == TransferState::kVerified;
+  if (triggered && !logic.triggers().empty()) {
+    switch (logic.triggers().back().cause) {
+      case TransferCause::kVisual: in.trigger = TransitionCause::kVisual; break;
+      case TransferCause::kForce: in.trigger = TransitionCause::kForce; break;
+      case TransferCause::kBoth: in.trigger = TransitionCause::kBoth; break;
+      case TransferCause::kOperator: in.trigger = TransitionCause::kOperator; break;
+    }
+  }
+  in.released = logic.state() == TransferState::kReleased;
+  in.verified = logic.state() == TransferState::kVerified;
+  in.regrasp = regrasp;
+  const RetreatPlan& plan = motion_.retreat();
+  in.retreat_planned = plan.status == RetreatPlan::Status::kPlanned;
+  in.retreat_safe_stop = behavior_.phase() == HandoverPhase::kRetreat && plan.status == RetreatPlan::Status::kSafeStop &&
+                         !plan.reason.empty();
+  in.retreat_reason = plan.reason;
+  in.arm_at_ready = motion_.at_ready(perception_.scene_builder().joint_positions(), params_.behavior.ready_tolerance);
+  in.operator_start = op.start;
+  in.emergency_stop = op.emergency_stop;
+  in.emergency_release = op.release;
+  return in;
+}
+
+GazeTargets HandoverStack::gaze_targets(Seconds now, const VecX& q, const std::optional<Iso3>& carried_object) const {
+  GazeTargets t;
+  if (face_) t.set(GazeTargetKind::kPersonFace, face_->position, face_->stamp);
+  const auto& track = perception_.tracker().result();
+  if (track.state == TrackState::kTracking) {
+    const GazeTargetKind hand = track.hand == Side::kLeft ? GazeTargetKind::kPersonLeftHand : GazeTargetKind::kPersonRightHand;
+    t.set(hand, track.position, track.stamp);
+    // the other hand kind too, so a pattern naming "the hand" finds the tracked one
+    t.set(track.hand == Side::kLeft ? GazeTargetKind::kPersonRightHand : GazeTargetKind::kPersonLeftHand, track.position,
+          track.stamp);
+  }
+  if (person_) {
+    const Vec3 chest(person_->position.x(), person_->position.y(), 0.72 * params_.behavior.face_reference_height);
+    t.set(GazeTargetKind::kPersonChest, face_ ? Vec3(face_->position - Vec3(0, 0, 0.35)) : chest, person_->stamp);
+  }
+  if (carried_object) t.set(GazeTargetKind::kObject, carried_object->translation(), now);
+  else if (track.state == TrackState::kTracking) t.set(GazeTargetKind::kObject, track.position, track.stamp);
+  if (const auto otp = prediction_.latest().best(); otp && prediction_.initiated())
+    t.set(GazeTargetKind::kOtp, *otp, prediction_.latest().t);
+  t.set(GazeTargetKind::kRobotRightEef, model_.relative_pose(q, hand_right_link_).translation(), now);
+  t.set(GazeTargetKind::kRobotLeftEef, model_.relative_pose(q, hand_left_link_).translation(), now);
+  return t;
+}
+
+std::optional<JointTrajectory> HandoverStack::torso_command(const VecX& q) const {
+  if (!decision_.torso_yaw || torso_vars_.size() < 2) return std::nullopt;
+  JointTrajectory t;
+  t.controller = "torso";
+  t.joints = torso_joints_;
+  TrajectoryPoint p;
+  p.positions = VecX::Zero(static_cast<Eigen::Index>(torso_vars_.size()));
+  double duration = 0.1;
+  for (std::size_t i = 0; i < torso_vars_.size(); ++i) {
+    const int v = torso_vars_[i];
+    const JointLimits lim = model_.variable_limits(v);
+    double goal = q[v];
+    if (i == 0) goal = *decision_.torso_yaw;
+    if (i == 1 && decision_.torso_pitch) goal = *decision_.torso_pitch;
+    goal = std::clamp(goal, lim.lower, lim.upper);
+    p.positions[static_cast<Eigen::Index>(i)] = goal;
+    if (lim.velocity > 0) duration = std::max(duration, 1.2 * std::abs(goal - q[v]) / lim.velocity);
+  }
+  p.time_from_start = duration;
+  t.points.push_back(std::move(p));
+  return t;
+}
 
 Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::optional<Iso3>& carried_object,
-                             bool operator_trigger) {
+                             const OperatorInput& op) {
   Commands out;
   out.stamp = now;
   perception_.consume(batch, now, carried_object);
   prediction_.consume(batch, perception_);
+  for (const auto& f : batch.faces) face_ = f;
+  for (const auto& p : batch.people) person_ = p;
   motion_.set_carrying(carried_object.has_value());
   const VecX& q = perception_.scene_builder().joint_positions();
-  const Commands motion = motion_.step(now, q, prediction_);
-  append(out, motion);
-  if (!prediction_.initiated()) transfer_started_ = false;
-  if (!transfer_started_ && motion_.reach().active()) {
-    transfer_.start(now, carried_object.has_value());
-    transfer_started_ = true;
+
+  const bool regrasp = transfer_.take_regrasp();  // once per empty closing
+  decision_ = behavior_.step(behavior_inputs(now, carried_object.has_value(), regrasp, op));
+  if (decision_.phase == HandoverPhase::kStopped) {
+    transfer_.stop();
+    if (!stopped_sent_) out.emergency_stop = true;  // hold every joint, keep the grasp
+    stopped_sent_ = true;
+    return out;
   }
-  append(out, transfer_.step(now, batch, perception_, motion, operator_trigger));
-  const TransferState ts = transfer_.logic().state();
-  if ((ts == TransferState::kReleased || ts == TransferState::kVerified) && motion_.reach().active())
-    append(out, motion_.retreat(now, q));
+  if (stopped_sent_) {
+    out.release_stop = true;
+    stopped_sent_ = false;
+  }
+  if (decision_.new_handover) motion_.new_handover();
+  if (decision_.start_monitoring) transfer_.start(now, carried_object.has_value());
+  const Commands motion = decision_.hold ? Commands{} : motion_.step(now, q, prediction_, decision_.reach);
+  append(out, motion);
+  // the force and visual chains run every tick (their filters stay settled); the logic acts only
+  // while the behaviour monitors a handover
+  if (!decision_.monitor) transfer_.stop();
+  append(out, transfer_.step(now, batch, perception_, motion, decision_.operator_trigger));
+  if (decision_.start_retreat) append(out, motion_.retreat(now, q));
+  if (auto torso = torso_command(q)) out.trajectories.push_back(std::move(*torso));
+
+  GazeContext gaze;
+  gaze.phase = decision_.gaze_phase;
+  gaze.role = decision_.gaze_role;
+  gaze.otp_available = prediction_.initiated() && prediction_.latest().reaching;
+  gaze.person_hand = perception_.tracker().result().hand;
+  if (auto head = gaze_.step(now, gaze, gaze_targets(now, q, carried_object), q)) out.trajectories.push_back(std::move(*head));
   return out;
 }
 
 void HandoverStack::set_params(const Params& params) {
+  params_ = params;
   perception_.set_params(params);
   prediction_.set_params(params);
   motion_.set_params(params);
   transfer_.set_params(params);
+  gaze_.set_params(params);
+  behavior_.set_params(params.behavior);
 }
 
 Scene HandoverStack::scene(Seconds now, const std::string& source) const {
@@ -46,6 +186,11 @@ Scene HandoverStack::scene(Seconds now, const std::string& source) const {
   s.otp = prediction_.scene();
   motion_.fill(s);
   transfer_.fill(s);
+  gaze_.fill(s);
+  s.phase = std::string(to_string(behavior_.phase()));
+  for (const auto& t : behavior_.transitions())
+    s.phase_history.push_back({t.t, std::string(to_string(t.from)), std::string(to_string(t.to)),
+                               std::string(to_string(t.cause)) + (t.detail.empty() ? "" : ": " + t.detail)});
   return s;
 }
 

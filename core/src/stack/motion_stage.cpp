@@ -15,19 +15,14 @@ MotionStage::MotionStage(const RobotModel& model, const Params& params, const st
       retreat_planner_(db_.chain(Side::kRight), arm_controller(Side::kRight), checker_),
       torso_link_(model.require_link(params.model.frames.torso_upper)) {}
 
-Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionStage& prediction) {
+Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionStage& prediction, bool reach) {
   Commands out;
   out.stamp = now;
+  if (!reach || !prediction.initiated()) return out;  // the arm stays where it is
   const OtpPrediction& latest = prediction.latest();
-  const bool initiated = prediction.initiated();
-  if (!initiated && initiated_) {  // the handover was reset: back to the ready pose
-    reached_for_handover_ = false;
-    if (!retreated_ && reach_->commands_sent() > 0) out = retreat(now, robot_q);
-    retreated_ = false;
-  }
   // (re)try while the goal is out of reach: the OTP comes closer as the person reaches out
   const bool retry = reach_->status() == ReachStatus::kRejected && now - reach_->started() >= kRetryPeriod;
-  if (initiated && !retreated_ && (!reached_for_handover_ || retry)) {
+  if (!retreated_ && (!reached_for_handover_ || retry)) {
     if (const auto goal = latest.best()) {
       reached_for_handover_ = true;
       root_in_world_ = model_.relative_pose(robot_q, torso_link_);
@@ -38,8 +33,18 @@ Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionSta
     if (const auto goal = latest.best()) reach_->set_goal(root_in_world_.inverse() * *goal);
     if (auto cmd = reach_->step(now, robot_q, params_.motion)) out.trajectories.push_back(std::move(*cmd));
   }
-  initiated_ = initiated;
   return out;
+}
+
+void MotionStage::new_handover() {
+  reach_->stop();
+  reached_for_handover_ = false;
+  retreated_ = false;
+}
+
+bool MotionStage::at_ready(const VecX& robot_q, double tolerance) const {
+  const VecX q = db_.chain(Side::kRight).extract(robot_q);
+  return (q - db_.ready(Side::kRight)).cwiseAbs().maxCoeff() <= tolerance;
 }
 
 Commands MotionStage::retreat(Seconds now, const VecX& robot_q) {

@@ -31,6 +31,7 @@ void PerceptionStage::consume(const SensorBatch& batch, Seconds now, const std::
     person_ = p.position;
     tracker_.set_person(Vec3(p.position.x(), p.position.y(), robot.z()));
     const double d = (p.position - robot.head<2>()).norm();
+    person_distance_ = d;
     const double start_d = params_.perception.start_distance;
     const bool standing = d < params_.perception.start_standing_distance && p.velocity.norm() < 0.15 && now > 0.5;
     if (auto_start_ && !started_at_ && (d <= start_d || standing)) start(now);

@@ -50,6 +50,7 @@ void approach_and_reach(Driver& d) {
   d.in.person_distance = 2.5;
   ASSERT_TRUE(d.until(HandoverPhase::kApproach, 0.1));
   d.in.person_distance = 1.0;
+  d.in.person_engaged = true;
   ASSERT_TRUE(d.until(HandoverPhase::kBaseReach, 0.1));
   d.in.onset = true;
   d.in.static_otp = true;
@@ -72,6 +73,7 @@ void drive_to(Driver& d, HandoverPhase phase) {
   }
   if (phase == HandoverPhase::kBaseReach) {
     d.in.person_distance = 1.0;
+    d.in.person_engaged = true;
     ASSERT_TRUE(d.until(phase, 0.1));
     return;
   }
@@ -127,12 +129,19 @@ TEST(Behavior, RobotGivesOnTheHumansInitiative) {
   EXPECT_EQ(d.phase(), HandoverPhase::kIdle);
   EXPECT_EQ(d.retreat_starts, 1);
   EXPECT_EQ(d.behavior.completed(), 1);
+  for (int i = 0; i < 200; ++i) d.tick();
+  EXPECT_EQ(d.phase(), HandoverPhase::kIdle) << "the same person is not approached again at once";
+  d.in.person_distance = 5.0;  // they leave
+  d.tick();
+  d.in.person_distance = 2.5;  // and come back
+  d.tick();
+  EXPECT_EQ(d.phase(), HandoverPhase::kApproach);
 
   const std::vector<HandoverPhase> expected{HandoverPhase::kApproach, HandoverPhase::kBaseReach, HandoverPhase::kAdapt,
                                             HandoverPhase::kTransfer, HandoverPhase::kRetreat, HandoverPhase::kIdle};
   const auto& tr = d.behavior.transitions();
-  ASSERT_EQ(tr.size(), expected.size());
-  for (std::size_t i = 0; i < tr.size(); ++i) EXPECT_EQ(tr[i].to, expected[i]) << i;
+  ASSERT_EQ(tr.size(), expected.size() + 1) << "and the approach of the person coming back";
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(tr[i].to, expected[i]) << i;
   EXPECT_EQ(tr[3].cause, TransitionCause::kForce);
   EXPECT_EQ(tr[4].cause, TransitionCause::kReleased);
   for (std::size_t i = 1; i < tr.size(); ++i) EXPECT_GE(tr[i].t, tr[i - 1].t);
@@ -324,6 +333,10 @@ TEST(Behavior, TurnsTheTorsoTowardsThePersonWithinItsLimits) {
     }
   }
   EXPECT_NEAR(commands, static_cast<int>(1.0 * d.params.torso_rate), 1) << "at torso_rate for one second";
+  d.in.person_engaged = true;
+  d.tick();
+  ASSERT_EQ(d.phase(), HandoverPhase::kBaseReach);
+  for (int i = 0; i < 50; ++i) EXPECT_FALSE(d.tick().torso_yaw) << "the torso stays still while the arm reaches";
 }
 
 TEST(Behavior, GazePhaseFollowsTheHandover) {
@@ -332,6 +345,7 @@ TEST(Behavior, GazePhaseFollowsTheHandover) {
   drive_to(d, HandoverPhase::kApproach);
   EXPECT_EQ(d.last.gaze_phase, GazePhase::kApproach);
   d.in.person_distance = 1.0;
+  d.in.person_engaged = true;
   d.until(HandoverPhase::kBaseReach, 0.1);
   EXPECT_EQ(d.last.gaze_phase, GazePhase::kReach);
   EXPECT_EQ(d.last.gaze_role, GazeRole::kReceiver);

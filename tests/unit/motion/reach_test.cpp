@@ -214,6 +214,7 @@ TEST(MotionStage, ReachesTowardsThePredictedOtpInTheSimulatedWorld) {
   PerceptionStage perception(model, p);
   PredictionStage prediction(model, p);
   MotionStage motion(model, p, std::filesystem::path(HS_SOURCE_DIR) / p.motion.bt.directory);
+  MotionStage idle(model, p, std::filesystem::path(HS_SOURCE_DIR) / p.motion.bt.directory);
   SelfCollisionChecker checker(model, p.model.collision);
   const KinematicChain& arm = database().chain(Side::kRight);
   int sent = 0;
@@ -223,7 +224,8 @@ TEST(MotionStage, ReachesTowardsThePredictedOtpInTheSimulatedWorld) {
     perception.consume(b, world.now(), std::nullopt);
     prediction.consume(b, perception);
     const VecX& q = perception.scene_builder().joint_positions();
-    const Commands c = motion.step(world.now(), q, prediction);
+    const Commands c = motion.step(world.now(), q, prediction, true);
+    EXPECT_TRUE(idle.step(world.now(), q, prediction, false).empty()) << "no reach requested: nothing sent";
     for (const auto& t : c.trajectories) {
       ASSERT_EQ(t.controller, "right_arm");
       VecX check = q;

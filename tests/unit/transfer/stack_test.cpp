@@ -1,4 +1,4 @@
-// The transfer in the whole interim stack against the simulator: a person taking the object gets
+// The transfer in the whole stack (with the behaviour) against the simulator: a person taking the object gets
 // it (no drop), and a closing that meets no object takes the regrasp path.
 #include "../model/model_fixture.hpp"
 
@@ -18,11 +18,13 @@ struct StackRun {
   ObjectHolder holder = ObjectHolder::kRobot;
 };
 
-StackRun run(const std::string& task, PersonaChoice persona, std::uint64_t seed, Seconds until) {
+StackRun run(const std::string& task, PersonaChoice persona, std::uint64_t seed, Seconds until,
+             std::optional<BehaviorInitiative> initiative = std::nullopt) {
   const RobotModel& model = test::floka();
-  const Params params;
+  Params params;
   Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios" / task);
   scenario.persona = persona;
+  params.behavior.initiative = initiative.value_or(behavior_initiative(scenario.initiative));
   SimWorld world(model, params, scenario, seed);
   HandoverStack stack(model, params, std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory);
   StackRun r;
@@ -55,7 +57,8 @@ TEST(TransferInTheStack, APersonTakingTheObjectGetsItWithoutADrop) {
 // never sees the robot's own hand near the handover frame.
 TEST(TransferInTheStack, TheVisualTriggerIgnoresTheRobotsOwnHand) {
   const RobotModel& model = test::floka();
-  const Params params;
+  Params params;
+  params.behavior.initiative = BehaviorInitiative::kRobot;  // the robot reaches out first
   int checked = 0;
   for (const std::uint64_t seed : {4u, 7u, 9u, 11u, 13u}) {
     Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios/task02_random_take.yaml");
@@ -86,7 +89,9 @@ TEST(TransferInTheStack, TheVisualTriggerIgnoresTheRobotsOwnHand) {
 }
 
 TEST(TransferInTheStack, AClosingThatMeetsNoObjectTakesTheRegraspPath) {
-  const StackRun r = run("task09_regrasp_give.yaml", PersonaChoice::kExpert, 53, 14.0);
+  // the robot reaches out first (to the static OTP, in front of it: the person's own OTP lies to the
+  // robot's left, where the right arm's adaption stops at the torso)
+  const StackRun r = run("task09_regrasp_give.yaml", PersonaChoice::kExpert, 53, 14.0, BehaviorInitiative::kRobot);
   ASSERT_GE(r.regrasps, 1);
   EXPECT_GE(r.closes, 1);
   EXPECT_GE(r.opens, r.regrasps) << "the hand reopens after every empty closing";

@@ -2,7 +2,7 @@
 // phases for all four HTypes — the robot gives or receives (who holds the object), the person or
 // the robot takes the initiative.
 //
-//   idle ──person ≤ approach_distance──▶ approach ──≤ interaction_distance──▶ base_reach (2a)
+//   idle ──person ≤ approach_distance (a new one: after a handover the last must leave first)──▶ approach ──in the interaction space──▶ base_reach (2a)
 //   base_reach ──BT done──▶ adapt (2b) ──trigger──▶ transfer ──released / verified──▶ retreat ──ready──▶ idle
 //   transfer ──no object (regrasp)──▶ adapt          base_reach ──trigger (in-motion)──▶ transfer
 //   any ──emergency stop──▶ stopped ──release──▶ retreat (arm out) / idle
@@ -72,6 +72,9 @@ struct BehaviorInputs {
   /// The nearest tracked person: horizontal distance from the robot [m] and bearing in the robot's
   /// base frame [rad], and the face height [m] when a face is seen; nothing when nobody is tracked.
   std::optional<double> person_distance, person_bearing, face_height;
+  /// The person is in the interaction space: the perception stage started the hand tracking
+  /// (within perception.start_distance, Space 2, or standing still nearby).
+  bool person_engaged = false;
   bool robot_carries = false;       ///< the robot holds the object (it gives)
   bool onset = false;               ///< the OTP prediction is initiated (the person reaches out)
   bool static_otp = false;          ///< a static OTP exists (proactive reach possible)
@@ -94,7 +97,8 @@ struct BehaviorDecision {
   bool track_hands = false;       ///< hand tracking and OTP prediction on
   bool reach = false;             ///< the arm should reach (or keep reaching) for the handover
   bool proactive = false;         ///< reach to the static OTP without waiting for the onset
-  bool start_monitoring = false;  ///< (re)start the transfer monitoring now (once per entry)
+  bool new_handover = false;      ///< a new handover begins (once, entering Base Reach)
+  bool start_monitoring = false;  ///< start the transfer monitoring now (once per handover, as the reach starts)
   bool monitor = false;           ///< triggers are watched
   bool start_retreat = false;     ///< plan and send the retreat now (once per entry)
   bool hold = false;              ///< emergency stop or stuck: the arm holds, the grasp stays
@@ -133,6 +137,8 @@ class HandoverBehavior {
   int regrasps_ = 0, completed_ = 0;
   bool giving_ = false;     ///< the robot gives in this handover (fixed at the reach)
   bool proactive_ = false;  ///< reach without waiting for the onset (robot initiative or operator)
+  bool monitoring_ = false;  ///< the transfer monitoring of this handover started
+  bool awaiting_departure_ = false;  ///< a handover ended: wait for the person to leave before the next
   Seconds reach_started_ = 0;
   Seconds last_torso_ = -1e9;
 };

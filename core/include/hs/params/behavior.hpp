@@ -13,7 +13,6 @@ inline constexpr std::string_view kBehaviorInitiativeNames[] = {"human", "robot"
 struct BehaviorParams {
   BehaviorInitiative initiative = BehaviorInitiative::kHuman;
   double approach_distance = 3.0;      // [m] Space 3 (social): turn torso and gaze to the person
-  double interaction_distance = 1.2;   // [m] Space 2 (personal): start hand tracking, readiness motion
   double leave_distance = 3.5;         // [m] a person beyond this (or unseen) has left
   double lost_timeout = 2.0;           // [s] no person track this long: the person has left
   double onset_timeout = 30.0;         // [s] waiting for the person to reach out, then back to idle
@@ -35,8 +34,6 @@ struct BehaviorParams {
                      .choices = kBehaviorInitiativeNames});
     v(s.approach_distance, {.name = "approach_distance", .unit = "m", .min = 0.5, .max = 10, .live = true,
                             .doc = "a person this near starts the approach (social space)"});
-    v(s.interaction_distance, {.name = "interaction_distance", .unit = "m", .min = 0.3, .max = 3, .live = true,
-                               .doc = "a person this near: hand tracking on, readiness motion (personal space)"});
     v(s.leave_distance, {.name = "leave_distance", .unit = "m", .min = 0.5, .max = 12, .live = true,
                          .doc = "a person beyond this has left"});
     v(s.lost_timeout, {.name = "lost_timeout", .unit = "s", .min = 0.1, .max = 60, .live = true,

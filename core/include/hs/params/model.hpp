@@ -41,6 +41,9 @@ struct CollisionParams {
   double padding = 0.005;  // [m] every collision shape is inflated by this much
   bool allow_colliding_at_zero = true;  // pairs already touching at the zero pose are not checked
   std::vector<std::string> allowed_pairs = {};  // extra "linkA:linkB" pairs never checked
+  // subtrees whose links are never checked against each other: the hands, whose fingers close
+  // onto their own palm by design (an empty closing touches it)
+  std::vector<std::string> internal_subtrees = {"handmount_right", "handmount_left"};
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -49,6 +52,8 @@ struct CollisionParams {
     v(s.allow_colliding_at_zero,
       {.name = "allow_colliding_at_zero", .doc = "skip link pairs that already touch at the zero pose"});
     v(s.allowed_pairs, {.name = "allowed_pairs", .doc = "extra link pairs never checked, as \"a:b\""});
+    v(s.internal_subtrees, {.name = "internal_subtrees",
+                            .doc = "links below each of these are not checked against each other (the hands)"});
   }
 };
 

@@ -23,8 +23,8 @@ struct Params {
   MotionParams motion;
   TransferParams transfer;
   GazeParams gaze;
-  BehaviorParams behavior;
   GestureParams gesture;
+  BehaviorParams behavior;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -36,8 +36,8 @@ struct Params {
     v.group("motion", s.motion);
     v.group("transfer", s.transfer);
     v.group("gaze", s.gaze);
-    v.group("behavior", s.behavior);
     v.group("gesture", s.gesture);
+    v.group("behavior", s.behavior);
   }
 };
 

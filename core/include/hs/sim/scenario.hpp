@@ -3,6 +3,7 @@
 #pragma once
 
 #include "hs/common/types.hpp"
+#include "hs/params/behavior.hpp"
 #include "hs/params/schema.hpp"
 
 #include <filesystem>
@@ -36,6 +37,12 @@ enum class Posture {
   kFoldedArms,    ///< arms folded until the reach starts
 };
 inline constexpr std::string_view kPostureNames[] = {"normal", "hand_near_body", "folded_arms"};
+
+/// The behaviour's initiative for a scenario (the operator sets the HType of a trial; in the
+/// simulator the scenario says it).
+inline BehaviorInitiative behavior_initiative(Initiative i) {
+  return i == Initiative::kRobot ? BehaviorInitiative::kRobot : BehaviorInitiative::kHuman;
+}
 
 struct Scenario {
   int task = 0;                    // evaluation task number (1..10; 0 = free scenario)

@@ -1,12 +1,14 @@
-// The handover stack (DESIGN.md data flow): perception -> prediction -> motion / transfer, one
-// step per sensor batch, Commands out, a Scene of its state. The one place that wires the modules.
-// Until the behaviour (the handover state machine, issue 9) decides, the sequencing is the interim
-// one: a reach starts once the OTP prediction is initiated; the handover is monitored from the
-// start of the reach, the robot gives when it carries the object; once the object changed hands
-// the arm retreats to the ready pose.
+// The handover stack (DESIGN.md data flow): perception -> prediction -> behaviour -> motion /
+// transfer / gaze, one step per sensor batch, Commands out, a Scene of its state. The one place
+// that wires the modules. The behaviour (core/behavior) decides the phase; the stages act on its
+// decision: the reach when it asks for one, the transfer monitoring from the start of each
+// handover, the retreat, the hold, the torso turned towards the person, the gaze pattern of the
+// phase through the relay to the head.
 #pragma once
 
+#include "hs/behavior/behavior.hpp"
 #include "hs/common/scene.hpp"
+#include "hs/stack/gaze_stage.hpp"
 #include "hs/stack/motion_stage.hpp"
 #include "hs/stack/perception_stage.hpp"
 #include "hs/stack/prediction_stage.hpp"
@@ -16,30 +18,54 @@
 
 namespace hs {
 
+/// The operator's buttons (the thesis's wireless e-stop remote): one-shot presses.
+struct OperatorInput {
+  bool start = false;           ///< start the handover / reach now / trigger the transfer / retry
+  bool emergency_stop = false;  ///< hold every joint, keep the grasp
+  bool release = false;         ///< leave the emergency stop
+};
+
 class HandoverStack {
  public:
   HandoverStack(const RobotModel& model, const Params& params, const std::filesystem::path& bt_directory);
 
   /// One tick at `now` with what arrived; `carried_object` is the object's pose while the robot
-  /// holds it (until the stack tracks its own grasp). Returns what to send.
+  /// holds it (from the Source's grasp state). Returns what to send.
   Commands step(Seconds now, const SensorBatch& batch, const std::optional<Iso3>& carried_object,
-                bool operator_trigger = false);
+                const OperatorInput& op = {});
   void set_params(const Params& params);
 
-  /// The stack's part of the Scene (sensors, track, OTPs, reach, transfer); `source` names it.
+  /// The stack's part of the Scene (sensors, track, OTPs, reach, transfer, gaze, phase); `source` names it.
   Scene scene(Seconds now, const std::string& source) const;
 
   const PerceptionStage& perception() const { return perception_; }
   const PredictionStage& prediction() const { return prediction_; }
   const MotionStage& motion() const { return motion_; }
   const TransferStage& transfer() const { return transfer_; }
+  const GazeStage& gaze() const { return gaze_; }
+  const HandoverBehavior& behavior() const { return behavior_; }
+  const BehaviorDecision& decision() const { return decision_; }
 
  private:
+  BehaviorInputs behavior_inputs(Seconds now, bool carrying, bool regrasp, const OperatorInput& op) const;
+  GazeTargets gaze_targets(Seconds now, const VecX& q, const std::optional<Iso3>& carried_object) const;
+  std::optional<JointTrajectory> torso_command(const VecX& q) const;
+
+  const RobotModel& model_;
+  Params params_;
   PerceptionStage perception_;
   PredictionStage prediction_;
   MotionStage motion_;
   TransferStage transfer_;
-  bool transfer_started_ = false;
+  GazeStage gaze_;
+  HandoverBehavior behavior_;
+  BehaviorDecision decision_;
+  std::optional<FaceDetection> face_;
+  std::optional<PersonTrack> person_;
+  int hand_left_link_ = -1, hand_right_link_ = -1;
+  std::vector<int> torso_vars_;  ///< torso_j0 (yaw), torso_j1 (pitch)
+  std::vector<std::string> torso_joints_;
+  bool stopped_sent_ = false;
 };
 
 }  // namespace hs

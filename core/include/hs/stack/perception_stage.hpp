@@ -30,6 +30,8 @@ class PerceptionStage {
   std::optional<Seconds> started_at() const { return started_at_; }
   /// Where the person stands (laser track, floor plane of the base frame), once seen.
   std::optional<Eigen::Vector2d> person() const { return person_; }
+  /// Its floor distance from the robot's torso (the interpersonal distance), once seen [m].
+  std::optional<double> person_distance() const { return person_distance_; }
 
  private:
   const RobotModel& model_;
@@ -39,6 +41,7 @@ class PerceptionStage {
   bool auto_start_ = true;
   std::optional<Seconds> started_at_;
   std::optional<Eigen::Vector2d> person_;
+  std::optional<double> person_distance_;
   std::vector<Iso3> links_;
 };
 

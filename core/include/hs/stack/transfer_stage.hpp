@@ -1,8 +1,8 @@
 // The transfer stage of the stack: feeds the force trigger with the right wrist's F/T samples, the
 // arm's measured joints and the arm commands sent, the visual trigger with every tracked hand
 // position and the handover frame, and runs the transfer logic (open when giving; close softly and
-// verify when receiving; regrasp). Until the behaviour decides, a handover is monitored from the
-// start of the reach; the robot gives when it carries the object.
+// verify when receiving; regrasp). The behaviour starts the monitoring at the start of each
+// handover; the robot gives when it carries the object.
 #pragma once
 
 #include "hs/common/scene.hpp"
@@ -21,6 +21,8 @@ class TransferStage {
   void start(Seconds now, bool giving);
   void stop() { logic_.stop(); }
   bool monitoring() const { return logic_.state() == TransferState::kMonitoring; }
+  /// True once per closing that met no object (the behaviour goes back to the adaption).
+  bool take_regrasp() { return logic_.take_regrasp(); }
 
   /// One tick after the perception stage consumed `batch`; `sent` are the commands the stack sent
   /// this tick (the arm motion the force signal is normalised by). Returns hand commands.
