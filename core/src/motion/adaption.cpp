@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace hs {
 
@@ -56,6 +57,7 @@ void Adaption::start(const Vec3& goal, const VecX& q_start, const Iso3& bt_end) 
   HS_ASSERT(q_start.size() == chain_.dof(), "adaption start of the wrong size");
   goal_ = goal;
   q_ref_ = q_start;
+  posture_ = q_start;
   bt_end_ = bt_end;
 }
 
@@ -77,21 +79,71 @@ Adaption::Step Adaption::step(const VecX& robot_q, const AdaptionParams& p) {
   e.tail<3>() = orientation_error(tip.linear(), r_goal);
   out.rotation_error = e.tail<3>().norm();
   const double share = std::min(1.0, p.goal_damping * dt / p.command_duration);
-  VecX dq = p.velocity_scale * dls_step(j, share * e, p.damping, p.rotation_priority);
-  // the speed clamp scales the step as a whole, so the hand keeps its direction
   const VecX limit = adaption_speed_limit(chain_, p) * dt;
-  double over = 1.0;
-  for (int i = 0; i < dq.size(); ++i) over = std::max(over, std::abs(dq[i]) / limit[i]);
-  if (!std::isfinite(over)) dq.setZero();  // numerical trouble: stand still rather than jump
-  else dq /= over;
-  out.target = (q_ref_ + dq).cwiseMax(chain_.lower()).cwiseMin(chain_.upper());
+  const Eigen::Index n = chain_.dof();
+  // one step with the joints in `locked` held (their Jacobian columns removed)
+  const auto solve = [&](const std::vector<bool>& locked) {
+    Mat6X jl = j;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (locked[static_cast<std::size_t>(i)]) jl.col(i).setZero();
+    VecX dq = dls_step(jl, share * e, p.damping, p.rotation_priority);
+    // the secondary task in the null space of the (weighted) primary one: stay near the posture
+    // the BT ended in, which the database made collision-free and readable
+    if (p.posture_gain > 0.0) {
+      // the exact projector I - J+ J (undamped: a damped one leaks into the primary task and
+      // leaves the hand short of the goal); only the rows the primary task uses
+      MatX jt = p.rotation_priority > 0.0 ? MatX(jl) : MatX(jl.topRows<3>());
+      if (p.rotation_priority > 0.0) jt.bottomRows(3) *= p.rotation_priority;
+      const Eigen::CompleteOrthogonalDecomposition<MatX> cod(jt);
+      const MatX null = MatX::Identity(n, n) - cod.pseudoInverse() * jt;
+      dq += null * (std::min(1.0, p.posture_gain * dt) * (posture_ - q_ref_));
+    }
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (locked[static_cast<std::size_t>(i)]) dq[i] = 0.0;
+    dq *= p.velocity_scale;
+    // the speed clamp scales the step as a whole, so the hand keeps its direction
+    double over = 1.0;
+    for (Eigen::Index i = 0; i < n; ++i) over = std::max(over, std::abs(dq[i]) / limit[i]);
+    if (!std::isfinite(over)) dq.setZero();  // numerical trouble: stand still rather than jump
+    else dq /= over;
+    return VecX((q_ref_ + dq).cwiseMax(chain_.lower()).cwiseMin(chain_.upper()));
+  };
+  const auto collides = [&](const VecX& target) {
+    VecX check = robot_q;
+    chain_.insert(target, check);
+    return checker_.in_collision(check);
+  };
 
-  VecX check = robot_q;
-  chain_.insert(out.target, check);
-  if (checker_.in_collision(check)) {
-    const auto pairs = checker_.colliding_pairs(check);
-    out.collision = pairs.empty() ? std::string("self-collision") : pairs.front().first + " - " + pairs.front().second;
-    return out;
+  std::vector<bool> locked(static_cast<std::size_t>(n), false);
+  out.target = solve(locked);
+  if (collides(out.target)) {
+    // use the redundancy: hold the joint that moves most towards the collision (largest step
+    // first) and let the others reach the goal; hold the arm only when no single lock helps
+    const VecX first = out.target;
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+    std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+      return std::abs(first[a] - q_ref_[a]) > std::abs(first[b] - q_ref_[b]);
+    });
+    bool found = false;
+    for (Eigen::Index i : order) {
+      std::fill(locked.begin(), locked.end(), false);
+      locked[static_cast<std::size_t>(i)] = true;
+      out.target = solve(locked);
+      if (!collides(out.target)) {
+        out.locked_joint = static_cast<int>(i);
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      out.target = first;
+      VecX check = robot_q;
+      chain_.insert(out.target, check);
+      const auto pairs = checker_.colliding_pairs(check);
+      out.collision = pairs.empty() ? std::string("self-collision") : pairs.front().first + " - " + pairs.front().second;
+      return out;
+    }
   }
   q_ref_ = out.target;
   JointTrajectory t;

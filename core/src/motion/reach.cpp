@@ -31,11 +31,12 @@ std::optional<JointTrajectory> Reach::start(Seconds now, const Vec3& goal, const
   epsilon_ = error_ = 0;
   reached_at_.reset();
   bt_trace_.clear();
+  adaption_started_ = false;
   at_trace_.clear();
   at_path_.clear();
   sent_ = 0;
   goal_ = goal;
-  start_ = now;
+  start_ = clock_ = now;
   const auto selection = db_.select(arm_, goal, p.bt);
   if (!selection) {
     status_ = ReachStatus::kRejected;
@@ -80,6 +81,14 @@ void Reach::set_goal(const Vec3& goal) {
   adaption_.set_goal(goal);
 }
 
+bool Reach::resume(Seconds now) {
+  if (!adaption_started_ || (status_ != ReachStatus::kCollisionStop && status_ != ReachStatus::kTimeout)) return false;
+  status_ = ReachStatus::kAdapting;
+  clock_ = now;
+  reason_.clear();
+  return true;
+}
+
 void Reach::stop() {
   if (active()) status_ = ReachStatus::kIdle;
 }
@@ -93,7 +102,10 @@ std::optional<JointTrajectory> Reach::step(Seconds now, const VecX& robot_q, con
     error_ = (goal_ - here).norm();
     return std::nullopt;
   }
-  if (status_ == ReachStatus::kBaseTrajectory) status_ = ReachStatus::kAdapting;  // the AT takes over
+  if (status_ == ReachStatus::kBaseTrajectory) {  // the AT takes over
+    status_ = ReachStatus::kAdapting;
+    adaption_started_ = true;
+  }
   Adaption::Step s = adaption_.step(robot_q, p.at);
   at_trace_.push_back(s.position);
   error_ = s.position_error;
@@ -101,7 +113,7 @@ std::optional<JointTrajectory> Reach::step(Seconds now, const VecX& robot_q, con
     status_ = ReachStatus::kReached;
     if (!reached_at_) reached_at_ = now;
   }
-  if (status_ == ReachStatus::kAdapting && now - start_ > p.at.timeout) {
+  if (status_ == ReachStatus::kAdapting && now - clock_ > p.at.timeout) {
     status_ = ReachStatus::kTimeout;
     std::ostringstream m;
     m << "not within " << p.at.converge_distance << " m after " << p.at.timeout << " s (" << s.position_error

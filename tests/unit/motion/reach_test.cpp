@@ -216,7 +216,6 @@ TEST(MotionStage, ReachesTowardsThePredictedOtpInTheSimulatedWorld) {
   MotionStage motion(model, p, std::filesystem::path(HS_SOURCE_DIR) / p.motion.bt.directory);
   MotionStage idle(model, p, std::filesystem::path(HS_SOURCE_DIR) / p.motion.bt.directory);
   SelfCollisionChecker checker(model, p.model.collision);
-  const KinematicChain& arm = database().chain(Side::kRight);
   int sent = 0;
   double closest = 1e9;
   while (world.now() < 6.0) {
@@ -227,7 +226,9 @@ TEST(MotionStage, ReachesTowardsThePredictedOtpInTheSimulatedWorld) {
     const Commands c = motion.step(world.now(), q, prediction, true);
     EXPECT_TRUE(idle.step(world.now(), q, prediction, false).empty()) << "no reach requested: nothing sent";
     for (const auto& t : c.trajectories) {
-      ASSERT_EQ(t.controller, "right_arm");
+      // the arm on the OTP's side receives (the person's right hand is on the robot's left)
+      ASSERT_EQ(t.controller, arm_controller(motion.arm()));
+      const KinematicChain& arm = database().chain(motion.arm());
       VecX check = q;
       for (const auto& point : t.points) {
         arm.insert(point.positions, check);
@@ -246,7 +247,7 @@ TEST(MotionStage, ReachesTowardsThePredictedOtpInTheSimulatedWorld) {
   Scene scene;
   motion.fill(scene);
   EXPECT_FALSE(scene.bt_trace.empty());
-  EXPECT_EQ(world.robot().starved("right_arm"), 0);
+  EXPECT_EQ(world.robot().starved(arm_controller(motion.arm())), 0);
 }
 
 }  // namespace

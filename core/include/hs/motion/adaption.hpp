@@ -6,18 +6,25 @@
 // was heading when the AT takes over) and is sent to the JTC every cycle. One cycle of length dt:
 //   e    = [p_goal - p(q_r) ;  w * rotvec(R_goal R(q_r)^T)]            (position/rotation priorities)
 //   J_w  = [J_pos ; w * J_rot] at q_r
-//   dq   = velocity_scale * goal_damping * dt / T * J_w^T (J_w J_w^T + lambda^2 I)^-1 e     (eq 7.5)
+//   dq   = goal_damping * dt / T * J_w^T (J_w J_w^T + lambda^2 I)^-1 e                    (eq 7.5)
+//        + (I - J_w^T (J_w J_w^T + lambda^2 I)^-1 J_w) * k_p dt (q_bt - q_r)    (posture, null space)
+//   dq  *= velocity_scale
 //   dq   scaled down as a whole until every |dq_i| <= v_i * dt              (per-joint speed clamp)
 //   q_r += dq (inside the joint limits); command: q_r at time_from_start T = command_duration
 // so the reference closes `goal_damping` of the remaining error per command duration (the goal
-// damping sets the speed), never faster than v_i = min(joint_speed_limit, URDF limit), and the JTC
+// damping sets the speed), while the redundant freedom of the 7-joint arm keeps it near the
+// posture q_bt the BT ended in (posture_gain k_p; without it the shortest joint path to a low goal
+// in front swings the upper arm into the torso), never faster than v_i = min(joint_speed_limit, URDF limit), and the JTC
 // follows it smoothly with every command sent long before the previous one ends. The reference,
 // not the measured joints, carries the motion: a compliant arm lags its commands, and a target
 // taken from lagging joints would pull the controller backwards. The measured joints decide when
 // the goal is reached. Every command is checked for self-collision (with the carried object when
 // the checker has it attached) before it is returned; a command in collision is never returned,
 // the reference stays where it was (the arm holds at its last checked command), and the colliding
-// pair is reported.
+// pair is reported. Before it gives up, a cycle whose step would collide is solved again with one
+// joint held — the one stepping most first — and the first collision-free variant is sent: the
+// redundant arm slides along the obstacle instead of stopping at it (a low goal in front makes the
+// shortest step swing the upper arm into the torso).
 #pragma once
 
 #include "hs/common/commands.hpp"
@@ -68,6 +75,7 @@ class Adaption {
     double rotation_error = 0;               ///< of the reference [rad]
     bool converged = false;                  ///< position_error <= converge_distance
     std::string collision;                   ///< "a - b" when the target collides (command withheld)
+    int locked_joint = -1;                   ///< the joint held this cycle to keep clear of a collision
   };
   /// One cycle of 1 / p.rate at the robot's current joints `robot_q` (all of its variables).
   Step step(const VecX& robot_q, const AdaptionParams& p);
@@ -80,6 +88,7 @@ class Adaption {
   Vec3 goal_ = Vec3::Zero();
   Iso3 bt_end_ = Iso3::Identity();
   VecX q_ref_;
+  VecX posture_;  ///< the BT's final joints: the null-space target
 };
 
 }  // namespace hs

@@ -36,6 +36,12 @@ class Reach {
   std::optional<JointTrajectory> step(Seconds now, const VecX& robot_q, const MotionParams& p);
   /// Ends the reach (e.g. the transfer happened); the arm stops at its last command.
   void stop();
+  /// Takes an adaption that stopped (collision stop or timeout) up again from its last command:
+  /// the goal may have moved clear, and the timeout counts afresh from `now`. False (nothing
+  /// changes) when there is nothing to resume: no adaption ran (a refused BT) or it is running.
+  bool resume(Seconds now);
+  /// The adaption has taken over from the BT (in this reach).
+  bool adaption_started() const { return adaption_started_; }
 
   ReachStatus status() const { return status_; }
   const std::string& reason() const { return reason_; }
@@ -69,7 +75,9 @@ class Reach {
   double epsilon_ = 0, error_ = 0;
   Vec3 goal_ = Vec3::Zero();
   Seconds start_ = 0, blend_at_ = 0;
+  Seconds clock_ = 0;  ///< the timeout counts from here (the start, or the last resume)
   std::optional<Seconds> reached_at_;
+  bool adaption_started_ = false;
   std::vector<Vec3> bt_trace_, at_trace_;
   std::vector<VecX> at_path_;
   int sent_ = 0;

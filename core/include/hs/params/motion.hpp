@@ -42,6 +42,7 @@ struct AdaptionParams {
   double damping = 0.1;             // [1] lambda of eq 7.5 (on the weighted task, metres and radians)
   double goal_damping = 0.8;        // [1] share of the remaining goal error commanded per cycle
   double rotation_priority = 0.3;   // [1] weight of the orientation task against the position task
+  double posture_gain = 1.0;        // [1/s] null-space pull towards the BT's final joints (keeps the elbow off the torso)
   double command_duration = 0.25;   // [s] time_from_start of each command (> one cycle)
   double velocity_scale = 1.0;      // [1] runtime scale of the whole motion's speed
   double joint_speed_limit = 0.15;  // [rad/s] per-joint clamp (safety; never above the URDF limit)
@@ -49,6 +50,7 @@ struct AdaptionParams {
   double converge_distance = 0.045;  // [m] done when the handover frame is this close to the goal
   double timeout = 6.0;              // [s] from the start of the reach
   double blend_before_end = 0.2;     // [s] the AT replaces the BT this long before the BT ends
+  double resume_delay = 0.3;         // [s] in the stack: a collision-stopped adaption is taken up again after this
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -59,6 +61,8 @@ struct AdaptionParams {
                        .doc = "share of the remaining goal error commanded per cycle"});
     v(s.rotation_priority, {.name = "rotation_priority", .unit = "1", .min = 0, .max = 1, .live = true,
                             .doc = "weight of the orientation goal against the position goal"});
+    v(s.posture_gain, {.name = "posture_gain", .unit = "1/s", .min = 0, .max = 20, .live = true,
+                       .doc = "null-space pull of the adaption towards the base trajectory's final joints"});
     v(s.command_duration, {.name = "command_duration", .unit = "s", .min = 0.02, .max = 2, .live = true,
                            .doc = "time_from_start of each adaption command"});
     v(s.velocity_scale, {.name = "velocity_scale", .unit = "1", .min = 0, .max = 2, .live = true,
@@ -71,6 +75,8 @@ struct AdaptionParams {
                             .doc = "the reach is done this close to the goal"});
     v(s.timeout, {.name = "timeout", .unit = "s", .min = 0.5, .max = 60, .live = true,
                   .doc = "a reach that has not converged after this long stops"});
+    v(s.resume_delay, {.name = "resume_delay", .unit = "s", .min = 0, .max = 10, .live = true,
+                       .doc = "the stack takes a collision-stopped adaption up again after this (timeouts at once)"});
     v(s.blend_before_end, {.name = "blend_before_end", .unit = "s", .min = 0, .max = 1, .live = true,
                            .doc = "the adaption takes over this long before the base trajectory ends"});
   }
@@ -101,13 +107,25 @@ struct RetreatParams {
   }
 };
 
+/// Which arm takes an object the person gives (a give always uses the arm that holds the object).
+enum class ReceiveArm { kNearest, kRight, kLeft };
+inline constexpr std::string_view kReceiveArmNames[] = {"nearest", "right", "left"};
+
 struct MotionParams {
   BaseTrajectoryParams bt;
   AdaptionParams at;
   RetreatParams retreat;
+  /// nearest: the arm on the OTP's side of the torso (each arm's torso collision bounds the other
+  /// side, thesis 7.3.1: the right elbow meets the torso for goals left of the robot).
+  ReceiveArm receive_arm = ReceiveArm::kNearest;
+  double receive_arm_margin = 0.0;  // [m] the goal's y in torso_upper above which "nearest" takes the left arm
 
   template <class S, class V>
   static void fields(S& s, V& v) {
+    v(s.receive_arm, {.name = "receive_arm", .live = true, .doc = "the arm that receives: the one on the OTP's side, or a fixed one",
+                      .choices = kReceiveArmNames});
+    v(s.receive_arm_margin, {.name = "receive_arm_margin", .unit = "m", .min = -0.5, .max = 0.5, .live = true,
+                             .doc = "with nearest: the left arm receives when the OTP is this far left of the torso centre"});
     v.group("bt", s.bt);
     v.group("at", s.at);
     v.group("retreat", s.retreat);
