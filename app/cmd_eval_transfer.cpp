@@ -37,6 +37,10 @@ struct Record {
   bool false_trigger = false, missed = false, late = false, dropped = false;
   int regrasps = 0;
   std::optional<Vec3> hand_in_frame;  ///< tracked hand at contact, in the handover frame (offset calibration)
+  /// object minus tracked hand in the handover frame, every tick the robot's hand is within 0.1 m
+  /// of the object: the visual trigger's hand offset of this trial's arm (`arm`)
+  std::vector<Vec3> object_from_hand;
+  Side arm = Side::kRight;
   std::string outcome;  ///< "transferred", "dropped", "missed", "no contact", ...
   double latency() const { return trigger && contact ? trigger->t - *contact : std::nan(""); }
 };
@@ -51,7 +55,8 @@ Record run_trial(const RobotModel& model, const Params& base, const Trial& trial
   Session session(model, params, trial.scenario, trial.seed, bt_directory);
   const SimWorld& world = session.world();
   r.giving = world.object().holder == ObjectHolder::kRobot;
-  const int hf = model.require_link(params.model.frames.handover_right);
+  const int hf_link[2] = {model.require_link(params.model.frames.handover_right),
+                          model.require_link(params.model.frames.handover_left)};
   const double end = std::min(trial.scenario.duration, 25.0);
   Seconds done_at = -1;
   std::ofstream trace;
@@ -77,6 +82,7 @@ Record run_trial(const RobotModel& model, const Params& base, const Trial& trial
     const auto& triggers = session.transfer().logic().triggers();
     if (!r.trigger && !triggers.empty()) r.trigger = triggers.front();
     if (!r.contact) {
+      const int hf = hf_link[static_cast<int>(session.motion().arm())];
       const Iso3 frame = model.relative_pose(session.perception().scene_builder().joint_positions(), hf);
       if (r.giving) {
         if (world.human().truth().contact_time >= 0) r.contact = world.human().truth().contact_time;
@@ -85,6 +91,15 @@ Record run_trial(const RobotModel& model, const Params& base, const Trial& trial
       }
       const auto& track = session.perception().tracker().result();
       if (r.contact && track.state == TrackState::kTracking) r.hand_in_frame = frame.inverse() * track.position;
+    }
+    {
+      const int hf = hf_link[static_cast<int>(session.motion().arm())];
+      const Iso3 frame = model.relative_pose(session.perception().scene_builder().joint_positions(), hf);
+      const auto& track = session.perception().tracker().result();
+      const Vec3 object = world.object().pose.translation();
+      if (track.state == TrackState::kTracking && now - track.stamp < 0.1 && (object - frame.translation()).norm() < 0.1)
+        r.object_from_hand.push_back(frame.linear().transpose() * (object - track.position));
+      r.arm = session.motion().arm();
     }
     if (world.object().holder == ObjectHolder::kFalling || world.object().holder == ObjectHolder::kFloor)
       r.dropped = true;
@@ -192,6 +207,23 @@ int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool tra
       }
     if (!hx.empty()) j["hand_in_handover_frame_at_contact_median_m"] = {median(hx), median(hy), median(hz)};
     j["hand_in_handover_frame_samples"] = hx.size();
+    // the hand offset per arm and role: the median of object - tracked hand in the handover frame
+    nlohmann::json offsets;
+    for (Side arm : {Side::kRight, Side::kLeft})
+      for (bool giving : {true, false}) {
+        std::vector<double> ox, oy, oz;
+        for (const Record& r : records)
+          if (r.factor == factor && r.arm == arm && r.giving == giving)
+            for (const Vec3& v : r.object_from_hand) {
+              ox.push_back(v.x());
+              oy.push_back(v.y());
+              oz.push_back(v.z());
+            }
+        if (ox.empty()) continue;
+        offsets[std::string(to_string(arm)) + (giving ? "_gives" : "_receives")] = {
+            {"median_m", {median(ox), median(oy), median(oz)}}, {"samples", ox.size()}};
+      }
+    j["object_from_hand_in_handover_frame"] = offsets;
     return std::pair{j, latency};
   };
   auto [summary, latency] = figures(1.0);

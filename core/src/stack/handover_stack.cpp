@@ -51,7 +51,7 @@ BehaviorInputs HandoverStack::behavior_inputs(Seconds now, bool carrying, bool r
   in.reach_base = r.status() == ReachStatus::kBaseTrajectory;
   in.reach_adapting = r.status() == ReachStatus::kAdapting || r.status() == ReachStatus::kReached;
   in.reach_reached = r.status() == ReachStatus::kReached;
-  in.reach_failed = r.status() == ReachStatus::kCollisionStop || r.status() == ReachStatus::kTimeout;
+  in.reach_failed = motion_.failed();
   if (in.reach_failed) in.reach_reason = std::string(to_string(r.status())) + ": " + r.reason();
   // the transfer logic's newest trigger while its outcome is pending or done
   const TransferLogic& logic = transfer_.logic();
@@ -136,8 +136,17 @@ Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::o
   prediction_.consume(batch, perception_);
   for (const auto& f : batch.faces) face_ = f;
   for (const auto& p : batch.people) person_ = p;
-  motion_.set_carrying(carried_object.has_value());
   const VecX& q = perception_.scene_builder().joint_positions();
+  // the hand that holds the object: the one whose handover frame is nearer to it
+  std::optional<Side> carrying;
+  if (carried_object) {
+    const Vec3 o = carried_object->translation();
+    carrying = (model_.relative_pose(q, hand_left_link_).translation() - o).norm() <
+                       (model_.relative_pose(q, hand_right_link_).translation() - o).norm()
+                   ? Side::kLeft
+                   : Side::kRight;
+  }
+  motion_.set_carrying(carrying);
 
   const bool regrasp = transfer_.take_regrasp();  // once per empty closing
   decision_ = behavior_.step(behavior_inputs(now, carried_object.has_value(), regrasp, op));
@@ -152,9 +161,14 @@ Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::o
     stopped_sent_ = false;
   }
   if (decision_.new_handover) motion_.new_handover();
-  if (decision_.start_monitoring) transfer_.start(now, carried_object.has_value());
+  if (decision_.start_monitoring) monitoring_due_ = true;
   const Commands motion = decision_.hold ? Commands{} : motion_.step(now, q, prediction_, decision_.reach);
   append(out, motion);
+  // the monitoring watches the arm the motion chose, once the reach started
+  if (monitoring_due_ && motion_.reach_started()) {
+    transfer_.start(now, carried_object.has_value(), motion_.arm());
+    monitoring_due_ = false;
+  }
   // the force and visual chains run every tick (their filters stay settled); the logic acts only
   // while the behaviour monitors a handover
   if (!decision_.monitor) transfer_.stop();
@@ -167,6 +181,7 @@ Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::o
   gaze.role = decision_.gaze_role;
   gaze.otp_available = prediction_.initiated() && prediction_.latest().reaching;
   gaze.person_hand = perception_.tracker().result().hand;
+  gaze.robot_arm = motion_.arm();
   if (auto head = gaze_.step(now, gaze, gaze_targets(now, q, carried_object), q)) out.trajectories.push_back(std::move(*head));
   return out;
 }

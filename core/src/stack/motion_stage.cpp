@@ -1,5 +1,7 @@
 #include "hs/stack/motion_stage.hpp"
 
+#include "hs/transfer/visual_trigger.hpp"
+
 namespace hs {
 
 namespace {
@@ -11,9 +13,31 @@ MotionStage::MotionStage(const RobotModel& model, const Params& params, const st
       params_(params),
       db_(model, params, bt_directory),
       checker_(model, params.model.collision),
-      reach_(std::make_unique<Reach>(db_, Side::kRight, checker_)),
-      retreat_planner_(db_.chain(Side::kRight), arm_controller(Side::kRight), checker_),
-      torso_link_(model.require_link(params.model.frames.torso_upper)) {}
+      torso_link_(model.require_link(params.model.frames.torso_upper)) {
+  handover_link_[0] = model.require_link(params.model.frames.handover_right);
+  handover_link_[1] = model.require_link(params.model.frames.handover_left);
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    const int s = static_cast<int>(side);
+    reach_[s] = std::make_unique<Reach>(db_, side, checker_);
+    retreat_planner_[s] = std::make_unique<RetreatPlanner>(db_.chain(side), arm_controller(side), checker_);
+  }
+}
+
+Vec3 MotionStage::goal_in_root(const Vec3& otp, const VecX& robot_q) const {
+  // where the object is when the hands meet: the hand plus the offset in the handover frame
+  const Iso3 frame = model_.relative_pose(robot_q, handover_link_[static_cast<int>(arm_)]);
+  return root_in_world_.inverse() * (otp + frame.linear() * hand_offset(params_.transfer.visual, arm_));
+}
+
+Side MotionStage::choose_arm(const Vec3& goal_in_root) const {
+  if (carrying_) return *carrying_;
+  switch (params_.motion.receive_arm) {
+    case ReceiveArm::kRight: return Side::kRight;
+    case ReceiveArm::kLeft: return Side::kLeft;
+    case ReceiveArm::kNearest: break;
+  }
+  return goal_in_root.y() > params_.motion.receive_arm_margin ? Side::kLeft : Side::kRight;
+}
 
 Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionStage& prediction, bool reach) {
   Commands out;
@@ -21,52 +45,85 @@ Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionSta
   if (!reach || !prediction.initiated()) return out;  // the arm stays where it is
   const OtpPrediction& latest = prediction.latest();
   // (re)try while the goal is out of reach: the OTP comes closer as the person reaches out
-  const bool retry = reach_->status() == ReachStatus::kRejected && now - reach_->started() >= kRetryPeriod;
+  const bool retry = active().status() == ReachStatus::kRejected && now - active().started() >= kRetryPeriod;
   if (!retreated_ && (!reached_for_handover_ || retry)) {
-    if (const auto goal = latest.best()) {
+    if (const auto otp = latest.best()) {
       reached_for_handover_ = true;
       root_in_world_ = model_.relative_pose(robot_q, torso_link_);
-      if (auto bt = reach_->start(now, root_in_world_.inverse() * *goal, robot_q, params_.motion))
+      arm_ = choose_arm(root_in_world_.inverse() * *otp);
+      const Vec3 goal = goal_in_root(*otp, robot_q);
+      if (auto bt = active().start(now, goal, robot_q, params_.motion)) {
         out.trajectories.push_back(std::move(*bt));
+      } else if (active().status() == ReachStatus::kRejected) {
+        // out of reach (a person standing far off): offer as far out as the arm goes, on the line
+        // from the shoulder to the goal — the person closes the rest; the adaption keeps
+        // following the real goal
+        const Vec3 shoulder = db_.chain(arm_).first_joint_position();
+        for (const double k : {0.9, 0.8, 0.7, 0.6}) {
+          if (auto near = active().start(now, shoulder + k * (goal - shoulder), robot_q, params_.motion)) {
+            out.trajectories.push_back(std::move(*near));
+            break;
+          }
+          if (active().status() != ReachStatus::kRejected) break;
+        }
+      }
     }
-  } else if (reach_->active()) {
-    if (const auto goal = latest.best()) reach_->set_goal(root_in_world_.inverse() * *goal);
-    if (auto cmd = reach_->step(now, robot_q, params_.motion)) out.trajectories.push_back(std::move(*cmd));
+  } else if (!retreated_) {
+    // the behaviour owns the handover's timeouts: an adaption that stopped is taken up again,
+    // after a collision stop once the goal had time to move
+    Reach& r = active();
+    if (r.status() == ReachStatus::kCollisionStop || r.status() == ReachStatus::kTimeout) {
+      if (!stopped_at_) stopped_at_ = now;
+      if ((r.status() == ReachStatus::kTimeout || now - *stopped_at_ >= params_.motion.at.resume_delay) && r.resume(now))
+        stopped_at_.reset();
+    }
+  }
+  if (!retreated_ && reached_for_handover_ && active().active() && out.trajectories.empty()) {
+    if (const auto otp = latest.best()) active().set_goal(goal_in_root(*otp, robot_q));
+    if (auto cmd = active().step(now, robot_q, params_.motion)) out.trajectories.push_back(std::move(*cmd));
   }
   return out;
 }
 
+bool MotionStage::failed() const {
+  const Reach& r = reach();
+  return reached_for_handover_ && r.status() == ReachStatus::kCollisionStop && !r.adaption_started();
+}
+
 void MotionStage::new_handover() {
-  reach_->stop();
+  stopped_at_.reset();
+  for (auto& r : reach_) r->stop();
   reached_for_handover_ = false;
   retreated_ = false;
 }
 
 bool MotionStage::at_ready(const VecX& robot_q, double tolerance) const {
-  const VecX q = db_.chain(Side::kRight).extract(robot_q);
-  return (q - db_.ready(Side::kRight)).cwiseAbs().maxCoeff() <= tolerance;
+  const VecX q = db_.chain(arm_).extract(robot_q);
+  return (q - db_.ready(arm_)).cwiseAbs().maxCoeff() <= tolerance;
 }
 
 Commands MotionStage::retreat(Seconds now, const VecX& robot_q) {
   Commands out;
   out.stamp = now;
-  reach_->stop();
-  retreat_ = retreat_planner_.plan(robot_q, db_.ready(Side::kRight), reach_->at_path(), params_.motion.retreat);
+  active().stop();
+  retreat_ = retreat_planner_[static_cast<int>(arm_)]->plan(robot_q, db_.ready(arm_), active().at_path(),
+                                                            params_.motion.retreat);
   retreated_ = true;
   if (retreat_.status == RetreatPlan::Status::kPlanned) out.trajectories.push_back(retreat_.trajectory);
   return out;
 }
 
-void MotionStage::set_carrying(bool carrying) {
-  if (carrying == checker_.has_attached()) return;
-  if (carrying) checker_.attach(held_object(model_, params_.model.frames, params_.object, Side::kRight));
-  else checker_.detach();
+void MotionStage::set_carrying(std::optional<Side> hand) {
+  if (hand == carrying_) return;
+  carrying_ = hand;
+  checker_.detach();
+  if (hand) checker_.attach(held_object(model_, params_.model.frames, params_.object, *hand));
 }
 
 void MotionStage::fill(Scene& scene) const {
   if (retreated_ && retreat_.status == RetreatPlan::Status::kSafeStop)
     scene.warnings.push_back("retreat: safe stop, holding: " + retreat_.reason);
-  const Reach& r = *reach_;
+  const Reach& r = reach();
   if (r.status() == ReachStatus::kIdle) return;
   for (const Vec3& p : r.bt_trace()) scene.bt_trace.push_back(root_in_world_ * p);
   for (const Vec3& p : r.at_trace()) scene.at_trace.push_back(root_in_world_ * p);

@@ -1,28 +1,35 @@
 #include "hs/stack/transfer_stage.hpp"
 
+#include "hs/motion/reach.hpp"
+
 #include <string>
 
 namespace hs {
 
 TransferStage::TransferStage(const RobotModel& model, const Params& params)
     : model_(model),
-      params_(params),
-      arm_(model.chain(params.model.frames.torso_upper, params.model.frames.handover_right)),
-      handover_link_(model.require_link(params.model.frames.handover_right)),
-      hand_var_(hand_variable(model, params.model.frames, Side::kRight).value_or(-1)),
-      force_(params.transfer.force, params.sim.robot.rate) {
-  if (hand_var_ >= 0) hand_max_ = model.variable_limits(hand_var_).upper;
+      params_(params) {
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    const std::string& frame = side == Side::kRight ? params.model.frames.handover_right : params.model.frames.handover_left;
+    Arm a{model.chain(params.model.frames.torso_upper, frame), model.require_link(frame),
+          hand_variable(model, params.model.frames, side).value_or(-1), 1.0,
+          ForceTrigger(params.transfer.force, params.sim.robot.rate)};
+    if (a.hand_var >= 0) a.hand_max = model.variable_limits(a.hand_var).upper;
+    arms_.push_back(std::move(a));
+  }
 }
 
 void TransferStage::set_params(const Params& params) {
   params_ = params;
-  force_.set_params(params.transfer.force);
+  for (Arm& a : arms_) a.force.set_params(params.transfer.force);
 }
 
-void TransferStage::start(Seconds now, bool giving) {
+void TransferStage::start(Seconds now, bool giving, Side arm) {
   carrying_ = giving;
-  logic_.start(now, Side::kRight, giving);
-  force_.rearm();
+  arm_ = arm;
+  started_ = now;
+  logic_.start(now, arm, giving);
+  arms_[static_cast<int>(arm)].force.rearm();
   visual_.rearm();
 }
 
@@ -30,42 +37,52 @@ Commands TransferStage::step(Seconds now, const SensorBatch& batch, const Percep
                              const Commands& sent, bool operator_trigger) {
   Commands out;
   out.stamp = now;
-  // the force chain: every sample of the right wrist, the joints, the arm commands
-  if (!batch.joints.empty()) {
-    const auto& js = batch.joints.back();
-    force_.set_joints(arm_.extract(js.position));
-    if (hand_var_ >= 0) {
-      if (js.effort.size() > hand_var_) hand_effort_ = js.effort[hand_var_];
-      hand_closure_ = js.position[hand_var_];
-    }
+  // the force chains: every sample of each wrist, its arm's joints and commands
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    Arm& a = arms_[static_cast<int>(side)];
+    if (!batch.joints.empty()) a.force.set_joints(a.chain.extract(batch.joints.back().position));
+    const std::string controller = arm_controller(side);
+    for (const auto& t : sent.trajectories)
+      if (t.controller == controller && !t.points.empty())
+        a.force.add_command(now, t.points.back().positions, t.points.back().time_from_start);
+    for (const auto& w : batch.wrenches)
+      if (w.side == side) a.force.add_wrench(w);
+    a.force.update(carrying_ && side == arm_);
   }
-  for (const auto& t : sent.trajectories)
-    if (t.controller == "right_arm" && !t.points.empty())
-      force_.add_command(now, t.points.back().positions, t.points.back().time_from_start);
-  for (const auto& w : batch.wrenches)
-    if (w.side == Side::kRight) force_.add_wrench(w);
-  force_.update(carrying_);
+  // the arm sets off with the reach: its start jolt reaches the wrist before the arm term of the
+  // signal (a window mean) has risen; a force trigger that soon is not a person
+  Arm& active = arms_[static_cast<int>(arm_)];
+  if (active.force.triggered_at() && *active.force.triggered_at() < started_ + params_.transfer.force.start_blank)
+    active.force.rearm();
+  const Arm& arm = current();
+  if (!batch.joints.empty() && arm.hand_var >= 0) {
+    const auto& js = batch.joints.back();
+    if (js.effort.size() > arm.hand_var) hand_effort_ = js.effort[arm.hand_var];
+    hand_closure_ = js.position[arm.hand_var];
+  }
   // the visual chain: every frame the tracker tracked since the last tick
   const VecX& q = perception.scene_builder().joint_positions();
-  const Iso3 handover = model_.relative_pose(q, handover_link_);
+  const Iso3 handover = model_.relative_pose(q, arm.handover_link);
   const auto& history = perception.tracker().track_history();
   if (history.size() < seen_history_) seen_history_ = 0;  // the track restarted
   const bool tracking = perception.tracker().result().state == TrackState::kTracking;
+  VisualTriggerParams visual = params_.transfer.visual;
+  visual.hand_offset = hand_offset(params_.transfer.visual, arm_);
   for (std::size_t i = seen_history_; i < history.size(); ++i)
-    if (tracking) visual_.update(now, history[i].first, history[i].second, handover, params_.transfer.visual);
+    if (tracking) visual_.update(now, history[i].first, history[i].second, handover, visual);
   seen_history_ = history.size();
 
   TransferLogic::Inputs in;
   in.visual = visual_.triggered_at();
-  in.force = force_.triggered_at();
+  in.force = arm.force.triggered_at();
   in.operator_trigger = operator_trigger;
   in.hand_effort = hand_effort_;
-  in.hand_closed = hand_closure_ >= 0.98 * hand_max_;
+  in.hand_closed = hand_closure_ >= 0.98 * arm.hand_max;
   const TransferState before = logic_.state();
   out.hands = logic_.step(now, in, params_.transfer.grasp);
   // a regrasp monitors afresh: both triggers re-armed
   if (before == TransferState::kGrasping && logic_.state() == TransferState::kMonitoring) {
-    force_.rearm();
+    arms_[static_cast<int>(arm_)].force.rearm();
     visual_.rearm();
   }
   return out;
@@ -73,7 +90,8 @@ Commands TransferStage::step(Seconds now, const SensorBatch& batch, const Percep
 
 void TransferStage::fill(Scene& scene) const {
   if (logic_.state() == TransferState::kIdle) return;
-  scene.signals.push_back({"transfer: force signal [N/sample]", force_.signal(), force_.threshold(carrying_)});
+  const ForceTrigger& f = force();
+  scene.signals.push_back({"transfer: force signal [N/sample]", f.signal(), f.threshold(carrying_)});
   if (const auto d = visual_.distance())
     scene.signals.push_back({"transfer: hand to handover frame [m]", *d, params_.transfer.visual.distance});
   for (const auto& t : logic_.triggers())

@@ -2,6 +2,10 @@
 
 namespace hs {
 
+Vec3 hand_offset(const VisualTriggerParams& p, Side arm) {
+  return arm == Side::kLeft ? p.hand_offset_left : p.hand_offset;
+}
+
 bool VisualTrigger::update(Seconds now, Seconds capture, const Vec3& hand, const Iso3& handover_frame,
                            const VisualTriggerParams& p) {
   if (now - capture > p.max_age) {

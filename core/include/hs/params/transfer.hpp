@@ -16,6 +16,7 @@ struct ForceTriggerParams {
   int sg_order = 2;                // polynomial order of the SG fit (2: the thesis's k/182 weights)
   double threshold = 0.25;         // [N/sample] signal threshold while the arm moves
   double carry_factor = 1.5;       // [1] threshold factor while the robot carries the object
+  double start_blank = 0.25;       // [s] in the stack: no force trigger this soon after the reach sets off (its jolt)
   int arm_window = 30;             // [samples] sliding average of the arm-motion term
   double arm_offset = 0.5;         // [1] arm term = clip(offset + gain |q - q_cmd| / time_from_start, 0, 1)
   double arm_gain = 1.5;           // [s/rad]
@@ -34,6 +35,8 @@ struct ForceTriggerParams {
     v(s.sg_order, {.name = "sg_order", .min = 1, .max = 6, .doc = "Savitzky-Golay polynomial order"});
     v(s.threshold, {.name = "threshold", .unit = "N/sample", .min = 0.01, .max = 10, .live = true,
                     .doc = "force signal threshold"});
+    v(s.start_blank, {.name = "start_blank", .unit = "s", .min = 0, .max = 2, .live = true,
+                      .doc = "no force trigger this soon after the monitoring starts with the reach (the arm's start jolt)"});
     v(s.carry_factor, {.name = "carry_factor", .unit = "1", .min = 1, .max = 5, .live = true,
                        .doc = "threshold factor while the robot carries (a false trigger drops the object)"});
     v(s.arm_window, {.name = "arm_window", .min = 1, .max = 500, .doc = "samples of the arm-motion average"});
@@ -53,7 +56,12 @@ struct ForceTriggerParams {
 /// The visual trigger: the tracked hand, shifted by an offset in the robot's handover frame (the
 /// person's hand comes from the hand's opening side), near the handover frame for long enough.
 struct VisualTriggerParams {
-  Vec3 hand_offset{-0.03, 0.02, -0.06};  // [m] added to the tracked hand, in the handover frame (simulator: median at contact)
+  // [m] added to the tracked hand, in the right handover frame: where the object is relative to the
+  // hand (simulator, eval-transfer: the right arm gives, median of the hand at the person's grip)
+  Vec3 hand_offset{-0.04, 0.015, -0.09};
+  // [m] the same for the left hand (the left arm receives: median of object - hand while the robot's
+  // hand is within 0.1 m; not the mirror image of the right one, the person's grip sets it)
+  Vec3 hand_offset_left{0.01, 0.005, -0.045};
   double distance = 0.04;           // [m] nearness threshold
   int consecutive = 20;             // tracker updates in a row within the distance
   double max_age = 0.5;             // [s] older tracker data is ignored
@@ -61,7 +69,9 @@ struct VisualTriggerParams {
   template <class S, class V>
   static void fields(S& s, V& v) {
     v(s.hand_offset, {.name = "hand_offset", .unit = "m", .min = -0.3, .max = 0.3, .live = true,
-                      .doc = "shift of the tracked hand in the handover frame"});
+                      .doc = "shift of the tracked hand in the right handover frame (to where the object is)"});
+    v(s.hand_offset_left, {.name = "hand_offset_left", .unit = "m", .min = -0.3, .max = 0.3, .live = true,
+                           .doc = "shift of the tracked hand in the left handover frame"});
     v(s.distance, {.name = "distance", .unit = "m", .min = 0.005, .max = 0.3, .live = true,
                    .doc = "hand to handover frame distance that counts as near"});
     v(s.consecutive, {.name = "consecutive", .min = 1, .max = 200, .live = true,

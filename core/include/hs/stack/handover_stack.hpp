@@ -66,6 +66,7 @@ class HandoverStack {
   std::vector<int> torso_vars_;  ///< torso_j0 (yaw), torso_j1 (pitch)
   std::vector<std::string> torso_joints_;
   bool stopped_sent_ = false;
+  bool monitoring_due_ = false;  ///< the behaviour asked for the monitoring; it starts with the reach
 };
 
 }  // namespace hs

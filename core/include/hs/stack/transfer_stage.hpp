@@ -1,6 +1,6 @@
-// The transfer stage of the stack: feeds the force trigger with the right wrist's F/T samples, the
-// arm's measured joints and the arm commands sent, the visual trigger with every tracked hand
-// position and the handover frame, and runs the transfer logic (open when giving; close softly and
+// The transfer stage of the stack: feeds the force trigger with the handover arm's wrist F/T
+// samples, its measured joints and the arm commands sent, the visual trigger with every tracked
+// hand position and that arm's handover frame, and runs the transfer logic (open when giving; close softly and
 // verify when receiving; regrasp). The behaviour starts the monitoring at the start of each
 // handover; the robot gives when it carries the object.
 #pragma once
@@ -17,8 +17,9 @@ class TransferStage {
  public:
   TransferStage(const RobotModel& model, const Params& params);
 
-  /// Starts monitoring a handover of the right hand; `giving`: the robot carries the object.
-  void start(Seconds now, bool giving);
+  /// Starts monitoring a handover of the `arm`'s hand; `giving`: the robot carries the object.
+  void start(Seconds now, bool giving, Side arm);
+  Side arm() const { return arm_; }
   void stop() { logic_.stop(); }
   bool monitoring() const { return logic_.state() == TransferState::kMonitoring; }
   /// True once per closing that met no object (the behaviour goes back to the adaption).
@@ -33,18 +34,27 @@ class TransferStage {
   /// The force signal and threshold, the visual distance, the state and the triggers.
   void fill(Scene& scene) const;
   const TransferLogic& logic() const { return logic_; }
-  const ForceTrigger& force() const { return force_; }
+  /// The force trigger of the handover arm's wrist.
+  const ForceTrigger& force() const { return current().force; }
   const VisualTrigger& visual() const { return visual_; }
 
  private:
   const RobotModel& model_;
   Params params_;
-  KinematicChain arm_;
-  int handover_link_ = -1, hand_var_ = -1;
-  ForceTrigger force_;
+  struct Arm {
+    KinematicChain chain;
+    int handover_link = -1, hand_var = -1;
+    double hand_max = 1;
+    ForceTrigger force;  ///< each wrist's chain runs all the time (its filters stay settled)
+  };
+  const Arm& current() const { return arms_[static_cast<int>(arm_)]; }
+
+  std::vector<Arm> arms_;  ///< per Side
+  Side arm_ = Side::kRight;
+  Seconds started_ = 0;  ///< the monitoring's start
   VisualTrigger visual_;
   TransferLogic logic_;
-  double hand_effort_ = 0, hand_closure_ = 0, hand_max_ = 1;
+  double hand_effort_ = 0, hand_closure_ = 0;
   bool carrying_ = false;
   std::size_t seen_history_ = 0;
 };

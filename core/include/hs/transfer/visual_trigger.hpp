@@ -15,6 +15,11 @@
 
 namespace hs {
 
+/// The hand offset of the `arm`'s handover frame (hand_offset, hand_offset_left). The reach aims
+/// the handover frame at the tracked hand plus this offset, too: where the object is when the
+/// hands meet.
+Vec3 hand_offset(const VisualTriggerParams& p, Side arm);
+
 class VisualTrigger {
  public:
   /// One tracker output: the hand (world) captured at `capture`, seen at `now`, and the robot's
