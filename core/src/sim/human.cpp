@@ -306,6 +306,24 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       break;
     }
     case HumanPhase::kTransfer: {
+      // the robot's hand stays short of the handover (it cannot reach further): step closer
+      // once, by the gap, as people do
+      const bool waiting = giver_ ? grip_ : !grip_;  // the object has not changed hands yet
+      if (!stepped_ && waiting && t - phase_start_ > 2.5) {
+        const Vec3 gap = horizontal(robot_hand.handover.translation() - (giver_ ? object_c : palm_));
+        const Vec3 towards = horizontal(view.robot_torso) - horizontal(body_.root);
+        const double along = gap.dot(unit_or(towards, Vec3::Zero()));
+        if (along > 0.08) {  // the robot's hand stopped this far short, towards the robot: step in
+          stepped_ = true;
+          const double step = std::min(0.4, along - 0.02);
+          start_root_ = body_.root;
+          stop_root_ = body_.root + unit_or(towards, Vec3::Zero()) * step;
+          walk_start_ = t;
+          walk_duration_ = 0.8;
+          reach_to_ += stop_root_ - start_root_;
+          truth_.planned_otp += stop_root_ - start_root_;
+        }
+      }
       if (giver_) {
         // hold still (with sway); a pusher moves the object into the robot's hand
         Vec3 hold = reach_to_;

@@ -155,6 +155,7 @@ class SimHuman {
   Iso3 last_object_ = Iso3::Identity();
   HumanView last_view_;
   bool withdrew_ = false;
+  bool stepped_ = false;  ///< stepped closer once because the robot's hand stayed out of reach
   double withdraw_wait_ = 1.2;  // [s] pause before offering again
 };
 
