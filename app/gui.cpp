@@ -304,7 +304,6 @@ int gui(const Context& ctx, const GuiArgs& args) {
     std::string status;
     int task_index = std::max(0, scenario.task - 1);
     int persona = static_cast<int>(scenario.persona);
-    bool estop = false;
     std::vector<double> frame_ms;
     double last_x = 0, last_y = 0;
     bool dragging = false;
@@ -396,18 +395,22 @@ int gui(const Context& ctx, const GuiArgs& args) {
         scenario.persona = static_cast<PersonaChoice>(persona);
         live.restart(scenario, seed);
         history.clear();
-        estop = false;
       }
       ImGui::SameLine();
       if (ImGui::Button(live.paused() ? "Resume" : "Stop")) live.set_paused(!live.paused());
       ImGui::SameLine();
+      // the operator's remote, through the behaviour: the trigger starts a handover, reaches now,
+      // triggers the transfer or retries a stuck retreat; the e-stop holds every joint and keeps
+      // the grasp until it is released
+      if (ImGui::Button("Trigger")) live.press({.start = true});
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("operator trigger: start the handover / reach now / transfer now / retry the retreat");
+      ImGui::SameLine();
+      const bool stopped = scene->phase == "stopped";
       ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.12f, 0.12f, 1));
-      if (ImGui::Button(estop ? "Release E-STOP" : "EMERGENCY STOP")) {
-        Commands c;
-        if (estop) c.release_stop = true;
-        else c.emergency_stop = true;
-        live.send(c);
-        estop = !estop;
+      if (ImGui::Button(stopped ? "Release E-STOP" : "EMERGENCY STOP")) {
+        if (stopped) live.press({.release = true});
+        else live.press({.emergency_stop = true});
       }
       ImGui::PopStyleColor();
       float speed = static_cast<float>(live.speed());

@@ -34,9 +34,10 @@ int LiveSession::set_params(const Params& params) {
   return revision;
 }
 
-void LiveSession::send(const Commands& commands) {
+void LiveSession::press(const OperatorInput& op) {
   std::lock_guard lock(mutex_);
-  command_queue_.push_back(commands);
+  operator_queue_.push_back(op);
+  wake_.notify_all();
 }
 
 void LiveSession::restart(const Scenario& scenario, std::uint64_t seed) {
@@ -58,12 +59,12 @@ void LiveSession::run() {
   while (!stop_) {
     // 1. what the GUI and the network asked for, between ticks
     std::deque<std::pair<Params, int>> params;
-    std::deque<Commands> commands;
+    std::deque<OperatorInput> presses;
     std::optional<std::pair<Scenario, std::uint64_t>> restart;
     {
       std::lock_guard lock(mutex_);
       params.swap(param_queue_);
-      commands.swap(command_queue_);
+      presses.swap(operator_queue_);
       restart.swap(restart_);
     }
     for (auto& [p, revision] : params) {
@@ -81,7 +82,7 @@ void LiveSession::run() {
       }
       next = Clock::now();
     }
-    for (const auto& c : commands) session_->send(c);
+    for (const auto& op : presses) session_->press(op);
 
     if (paused_ || session_->finished()) {
       std::unique_lock lock(mutex_);

@@ -1,6 +1,6 @@
 // A Session on its own thread, paced to the wall clock (times a speed factor). The stack thread
 // owns the session; readers take the latest Scene through a short lock and work unlocked;
-// parameter edits and operator commands are queued and applied at the start of the next tick.
+// parameter edits and the operator's buttons are queued and applied at the start of the next tick.
 #pragma once
 
 #include "session.hpp"
@@ -26,7 +26,8 @@ class LiveSession {
   ScenePtr scene() const;
   /// Queued, applied between ticks; returns the revision the edit will carry.
   int set_params(const Params& params);
-  void send(const Commands& commands);
+  /// The operator's buttons, queued and passed to the behaviour at the next tick.
+  void press(const OperatorInput& op);
   /// Starts the scenario again (new seed, other scenario) with the current parameters.
   void restart(const Scenario& scenario, std::uint64_t seed);
   void set_paused(bool paused);
@@ -45,7 +46,7 @@ class LiveSession {
   std::condition_variable wake_;
   ScenePtr scene_;
   std::deque<std::pair<Params, int>> param_queue_;
-  std::deque<Commands> command_queue_;
+  std::deque<OperatorInput> operator_queue_;
   std::optional<std::pair<Scenario, std::uint64_t>> restart_;
   Params params_;
   std::filesystem::path bt_directory_;

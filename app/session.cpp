@@ -24,9 +24,16 @@ const SensorBatch& Session::tick() {
   std::optional<Iso3> carried;
   const auto holder = world_->object().holder;
   if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = world_->object().pose;
-  const Commands commands = stack_.step(world_->now(), batch, carried);
+  const Commands commands = stack_.step(world_->now(), batch, carried, pending_);
+  pending_ = {};
   if (!commands.empty()) world_->send(commands);
   return batch_;
+}
+
+void Session::press(const OperatorInput& op) {
+  pending_.start |= op.start;
+  pending_.emergency_stop |= op.emergency_stop;
+  pending_.release |= op.release;
 }
 
 Scene Session::scene() const {

@@ -29,7 +29,9 @@ class Session {
   /// Live parameter edits, applied between ticks.
   void set_params(const Params& params, int revision);
   int param_revision() const { return revision_; }
-  void send(const Commands& commands) { world_->send(commands); }
+  /// The operator's buttons (start / trigger, emergency stop, release): they act through the
+  /// behaviour at the next tick, like the thesis's remote. Presses between ticks add up.
+  void press(const OperatorInput& op);
 
   const SimWorld& world() const { return *world_; }
   const HandoverStack& stack() const { return stack_; }
@@ -46,6 +48,7 @@ class Session {
   std::unique_ptr<SimWorld> world_;
   HandoverStack stack_;
   SensorBatch batch_;
+  OperatorInput pending_;
   int revision_ = 0;
 };
 
