@@ -15,6 +15,8 @@ add_executable(handover-studio
   cmd_predict.cpp
   cmd_reach_map.cpp
   cmd_eval_transfer.cpp
+  evaluate.cpp
+  cmd_evaluate.cpp
   progress.cpp
 )
 find_package(glfw3 REQUIRED)

@@ -92,6 +92,9 @@ int eval_otp(const Context& ctx, const EvalArgs& args);
 /// `sweep`: repeat every trial with the force threshold scaled (the trade-off curve).
 /// `trace`: also write every trial's signals (at the configured threshold) to out/traces/.
 int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool trace);
+/// The whole behaviour like the thesis's final study (Figs 10.4-10.8): outcomes, trigger modality,
+/// phase durations per task; `threads` workers (0: every core).
+int evaluate(const Context& ctx, const EvalArgs& args, int threads);
 
 // reach-map: the §7 reachability analysis of one arm
 struct ReachMapArgs {

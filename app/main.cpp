@@ -149,6 +149,15 @@ int main(int argc, char** argv) {
                 "write each trial's signals at 100 Hz to traces/trial_N.csv (force signal, threshold, arm term, "
                 "filtered forces, visual distance, holder, the person's force)");
 
+  // evaluate
+  auto* evl = cli.add_subcommand("evaluate", "score the whole handover behaviour on the simulator like the thesis's final "
+                                             "study (outcomes, trigger modality, phase durations; Figs 10.4-10.8)");
+  EvalArgs evl_args;
+  std::string evl_out = "out/evaluate";
+  int evl_threads = 0;
+  add_eval_options(evl, evl_args, evl_out);
+  evl->add_option("--threads", evl_threads, "worker threads (0: every core)")->capture_default_str();
+
   // reach-map
   auto* rmap = cli.add_subcommand("reach-map", "reachability of one arm (BT + AT from the zero pose to every grid target, thesis 7.3.1)");
   ReachMapArgs rmap_args;
@@ -237,6 +246,10 @@ int main(int argc, char** argv) {
     if (*evx) {
       evx_args.out = evx_out;
       return eval_transfer(ctx, evx_args, evx_sweep, evx_trace);
+    }
+    if (*evl) {
+      evl_args.out = evl_out;
+      return evaluate(ctx, evl_args, evl_threads);
     }
     if (*rmap) {
       rmap_args.out = rmap_out;

@@ -193,6 +193,8 @@ prediction:
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)
 motion:
+  receive_arm: "nearest"  # the arm that receives: the one on the OTP's side, or a fixed one (one of: nearest right left) (live)
+  receive_arm_margin: 0  # with nearest: the left arm receives when the OTP is this far left of the torso centre [m] range -0.5..0.5 (live)
   bt:
     directory: "assets/trajectories"  # base-trajectory files (*.bt), relative to the asset root
     p_offset: [-0.05, 0, 0]  # approach offset added to the goal for the BT selection (eq 7.1), arm root frame [m] range -1..1 (live)
@@ -205,12 +207,14 @@ motion:
     damping: 0.1  # lambda of the damped least squares (eq 7.5) range 1e-04..2 (live)
     goal_damping: 0.8  # share of the remaining goal error commanded per cycle range 0.01..1 (live)
     rotation_priority: 0.3  # weight of the orientation goal against the position goal range 0..1 (live)
+    posture_gain: 1  # null-space pull of the adaption towards the base trajectory's final joints [1/s] range 0..20 (live)
     command_duration: 0.25  # time_from_start of each adaption command [s] range 0.02..2 (live)
     velocity_scale: 1  # runtime scale of the adaption's speed range 0..2 (live)
     joint_speed_limit: 0.15  # per-joint speed clamp of the adaption (safety) [rad/s] range 0.01..3 (live)
     orientation: "keep_bt_end"  # hand orientation during the adaption (one of: keep_bt_end away_from_shoulder) (live)
     converge_distance: 0.045  # the reach is done this close to the goal [m] range 0.005..0.3 (live)
     timeout: 6  # a reach that has not converged after this long stops [s] range 0.5..60 (live)
+    resume_delay: 0.3  # the stack takes a collision-stopped adaption up again after this (timeouts at once) [s] range 0..10 (live)
     blend_before_end: 0.2  # the adaption takes over this long before the base trajectory ends [s] range 0..1 (live)
   retreat:
     planning_time: 1  # planner budget per attempt [s] range 0.01..30 (live)
@@ -227,6 +231,7 @@ transfer:
     sg_window: 13  # Savitzky-Golay window (odd) range 3..101
     sg_order: 2  # Savitzky-Golay polynomial order range 1..6
     threshold: 0.25  # force signal threshold [N/sample] range 0.01..10 (live)
+    start_blank: 0.25  # no force trigger this soon after the monitoring starts with the reach (the arm's start jolt) [s] range 0..2 (live)
     carry_factor: 1.5  # threshold factor while the robot carries (a false trigger drops the object) range 1..5 (live)
     arm_window: 30  # samples of the arm-motion average range 1..500
     arm_offset: 0.5  # offset of the arm-motion term range 0..1 (live)
@@ -235,7 +240,8 @@ transfer:
     signal_offset: 0.5  # offset of the divisor of the force signal range 0.01..5 (live)
     include_z: true  # the signal also takes the sensor's z force (along the hand, where pulls act in our handover pose); the thesis: x and y only (live)
   visual:
-    hand_offset: [-0.03, 0.02, -0.06]  # shift of the tracked hand in the handover frame [m] range -0.3..0.3 (live)
+    hand_offset: [-0.04, 0.015, -0.09]  # shift of the tracked hand in the right handover frame (to where the object is) [m] range -0.3..0.3 (live)
+    hand_offset_left: [0.01, 0.005, -0.045]  # shift of the tracked hand in the left handover frame [m] range -0.3..0.3 (live)
     distance: 0.04  # hand to handover frame distance that counts as near [m] range 0.005..0.3 (live)
     consecutive: 20  # tracker updates in a row that must be near range 1..200 (live)
     max_age: 0.5  # tracker data older than this is ignored [s] range 0.01..5 (live)

@@ -60,6 +60,12 @@ hs_test_suite(hs_behavior_tests LIBS hs::core SOURCES
   unit/behavior/behavior_test.cpp
 )
 
+# The behaviour in the whole stack against the simulator: the ten tasks, the arm choice, the
+# regrasp, the emergency stop.
+hs_test_suite(hs_stack_behavior_tests LIBS hs::core SOURCES
+  unit/behavior/stack_behavior_test.cpp
+)
+
 # Gaze: the Table 6.1 pattern, the gaze relay, the head controller in the simulated robot.
 hs_test_suite(hs_gaze_tests LIBS hs::core SOURCES
   unit/gaze/gaze_test.cpp
@@ -94,4 +100,14 @@ endif()
 # The executable as a user runs it: exit codes and messages.
 hs_test_suite(hs_cli_tests SOURCES integration/cli_test.cpp)
 target_compile_definitions(hs_cli_tests PRIVATE HS_EXE="$<TARGET_FILE:handover-studio>")
+target_link_libraries(hs_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(hs_cli_tests handover-studio)
+
+# One trial of `evaluate` (app/evaluate.cpp) against the simulator: deterministic, its phase
+# boundaries in order, its outcome consistent with where the object is.
+hs_test_suite(hs_evaluate_tests LIBS hs::core SOURCES
+  integration/evaluate_test.cpp
+  ${PROJECT_SOURCE_DIR}/app/evaluate.cpp
+  ${PROJECT_SOURCE_DIR}/app/session.cpp
+)
+target_include_directories(hs_evaluate_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)

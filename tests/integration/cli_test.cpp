@@ -1,6 +1,7 @@
 // The executable as a user runs it: exit status 0 done / 1 failed own checks / 2 bad input, and the
 // messages that tell what went wrong.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -295,6 +296,50 @@ TEST(Cli, EvalTransferWritesSummaryCsvAndPlot) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   EXPECT_NE(read_file(out + "/transfers.csv").find("trial,task,name,persona,seed,threshold_factor"), std::string::npos);
   EXPECT_FALSE(read_file(out + "/transfer.png").empty());
+}
+
+TEST(Cli, EvaluateWritesSummaryCsvReportAndPlots) {
+  const std::string out = ::testing::TempDir() + "/hs_evaluate";
+  const Outcome r = run("evaluate --tasks 2 --persona expert --trials 1 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("evaluate: 1 trials"), std::string::npos) << r.output;
+  const nlohmann::json summary = nlohmann::json::parse(read_file(out + "/summary.json"), nullptr, false);
+  ASSERT_TRUE(summary.is_object()) << read_file(out + "/summary.json");
+  for (const char* key : {"trials", "success", "drops", "stuck", "missed", "success_rate", "reach_median_s",
+                          "transfer_median_s", "retreat_median_s", "visual_share", "in_motion", "per_task", "thesis"})
+    EXPECT_TRUE(summary.contains(key)) << key << "\n" << summary.dump(2);
+  ASSERT_TRUE(summary["trials"].is_number_integer());
+  EXPECT_EQ(summary["trials"].get<int>(), 1);
+  int outcomes = 0;
+  for (const char* key : {"success", "drops", "stuck", "missed"}) outcomes += summary.value(key, -100);
+  EXPECT_EQ(outcomes, 1) << "every trial has exactly one outcome";
+  ASSERT_TRUE(summary["per_task"].contains("2")) << summary.dump(2);
+  EXPECT_EQ(summary["per_task"]["2"].value("trials", 0), 1);
+  EXPECT_EQ(summary["thesis"].value("trials", 0), 138);
+  EXPECT_DOUBLE_EQ(summary["thesis"].value("visual_share", 0.0), 0.51);
+  const std::string csv = read_file(out + "/trials.csv");
+  EXPECT_EQ(csv.find("trial,task,name,persona_choice,persona"), 0u) << csv.substr(0, 200);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2) << "header + one trial";
+  const std::string report = read_file(out + "/report.md");
+  EXPECT_NE(report.find("evaluate --tasks 2 --persona expert --trials 1"), std::string::npos) << "the command line";
+  for (const char* png : {"outcomes.png", "trigger_modality.png", "phase_durations.png", "duration_histograms.png"}) {
+    EXPECT_GT(read_file(out + "/" + png).size(), 1000u) << png;
+    EXPECT_NE(report.find(std::string("](") + png + ")"), std::string::npos) << png << " is embedded in the report";
+  }
+}
+
+TEST(Cli, EvaluateBadInputNamesTheFlag) {
+  const Outcome task = run("evaluate --tasks 11 --out " + ::testing::TempDir() + "/hs_evaluate_bad");
+  EXPECT_EQ(task.status, 2) << task.output;
+  EXPECT_NE(task.output.find("--tasks"), std::string::npos) << task.output;
+  EXPECT_NE(task.output.find("no task 11"), std::string::npos) << task.output;
+  const Outcome persona = run("evaluate --persona guru");
+  EXPECT_EQ(persona.status, 2);
+  EXPECT_NE(persona.output.find("--persona"), std::string::npos) << persona.output;
+  const Outcome threads = run("evaluate --threads -1");
+  EXPECT_EQ(threads.status, 2);
+  EXPECT_NE(threads.output.find("--threads"), std::string::npos) << threads.output;
+  EXPECT_EQ(run("evaluate --trials 0").status, 2);
 }
 
 TEST(Cli, ReachMapWritesItsSummaryCsvAndPlots) {

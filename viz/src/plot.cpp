@@ -1607,6 +1607,19 @@ Axes& Axes::bars(const std::vector<std::string>& categories, const std::vector<s
   return *this;
 }
 
+Axes& Axes::bars(const std::vector<std::string>& categories, const std::vector<std::vector<double>>& values,
+                 const std::vector<std::string>& labels, const std::vector<Rgba>& colours, bool stacked) {
+  spec_.categories = categories;
+  spec_.stacked = stacked;
+  spec_.touched = true;
+  for (std::size_t j = 0; j < values.size(); ++j) {
+    const Rgba colour = j < colours.size() ? colours[j] : pick(-1);
+    Series& s = add(SeriesKind::kBars, j < labels.size() ? labels[j] : std::string(), colour);
+    s.y = values[j];
+  }
+  return *this;
+}
+
 Axes& Axes::histogram(const std::vector<double>& values, int bins, std::string label, int colour,
                       std::optional<std::pair<double, double>> range) {
   return histogram(values, bins, std::move(label), pick(colour), range);

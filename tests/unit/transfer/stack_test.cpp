@@ -89,9 +89,8 @@ TEST(TransferInTheStack, TheVisualTriggerIgnoresTheRobotsOwnHand) {
 }
 
 TEST(TransferInTheStack, AClosingThatMeetsNoObjectTakesTheRegraspPath) {
-  // the robot reaches out first (to the static OTP, in front of it: the person's own OTP lies to the
-  // robot's left, where the right arm's adaption stops at the torso)
-  const StackRun r = run("task09_regrasp_give.yaml", PersonaChoice::kExpert, 53, 14.0, BehaviorInitiative::kRobot);
+  // the person pulls the object away as the (left) hand closes, then offers it elsewhere
+  const StackRun r = run("task09_regrasp_give.yaml", PersonaChoice::kNaive, 15, 20.0);
   ASSERT_GE(r.regrasps, 1);
   EXPECT_GE(r.closes, 1);
   EXPECT_GE(r.opens, r.regrasps) << "the hand reopens after every empty closing";

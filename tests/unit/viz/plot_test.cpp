@@ -181,6 +181,43 @@ TEST(Plot, StackedBarsAddUp) {
   EXPECT_GT(lower + upper, 0.85 * r.height);
 }
 
+TEST(Plot, BarsTakeTheirGivenColours) {
+  // stacked: the lower series in the given red, the upper in a given green, a third without a
+  // colour of its own falls back to the palette; all three add up to the axes height
+  constexpr Rgba kGreen{30, 160, 60};
+  Figure fig(400, 400);
+  fig.at(0, 0)
+      .bars({"a", "b"}, {{2.0, 1.0}, {1.0, 1.0}, {1.0, 0.0}}, {"red", "green", "auto"}, {kRed, kGreen}, true)
+      .grid(false)
+      .legend(false);
+  const Image img = fig.render();
+  const PixelRect r = fig.plot_rect(0, 0);
+  const auto near = [](Rgba c) {
+    return [c](const std::uint8_t* p) {
+      return std::abs(p[0] - c.r) < 12 && std::abs(p[1] - c.g) < 12 && std::abs(p[2] - c.b) < 12;
+    };
+  };
+  const int xa = r.x + r.width / 4, xb = r.x + 3 * r.width / 4;
+  const int red_a = count(img, xa, r.y, xa + 1, r.y + r.height, near(kRed));
+  const int green_a = count(img, xa, r.y, xa + 1, r.y + r.height, near(kGreen));
+  const int auto_a = count(img, xa, r.y, xa + 1, r.y + r.height, near(palette(0)));
+  ASSERT_GT(green_a, 20);
+  EXPECT_NEAR(static_cast<double>(red_a) / green_a, 2.0, 0.08);
+  EXPECT_NEAR(static_cast<double>(auto_a) / green_a, 1.0, 0.08);
+  // the second category: red and green equal, no third bar
+  const int red_b = count(img, xb, r.y, xb + 1, r.y + r.height, near(kRed));
+  const int green_b = count(img, xb, r.y, xb + 1, r.y + r.height, near(kGreen));
+  EXPECT_NEAR(static_cast<double>(red_b) / green_b, 1.0, 0.08);
+  EXPECT_EQ(count(img, xb, r.y, xb + 1, r.y + r.height, near(palette(0))), 0);
+  // the series keep their colours in the spec
+  const AxesSpec& spec = fig.at(0, 0).spec();
+  ASSERT_EQ(spec.series.size(), 3u);
+  EXPECT_EQ(spec.series[0].colour, kRed);
+  EXPECT_EQ(spec.series[1].colour, kGreen);
+  EXPECT_EQ(spec.series[2].colour, palette(0));
+  EXPECT_TRUE(spec.stacked);
+}
+
 TEST(Plot, NonFiniteValuesAreSkipped) {
   std::vector<double> x, y;
   for (int i = 0; i <= 10; ++i) x.push_back(i), y.push_back(i);

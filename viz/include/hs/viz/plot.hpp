@@ -113,6 +113,10 @@ class Axes {
   /// series in the legend. Further calls add series to the same groups.
   Axes& bars(const std::vector<std::string>& categories, const std::vector<std::vector<double>>& values,
              const std::vector<std::string>& labels, bool stacked = false);
+  /// The same with a fixed colour per series (an outcome keeps its colour in every figure); series
+  /// beyond `colours` take the next palette colour.
+  Axes& bars(const std::vector<std::string>& categories, const std::vector<std::vector<double>>& values,
+             const std::vector<std::string>& labels, const std::vector<Rgba>& colours, bool stacked = false);
   /// Counts of the finite values in `bins` equal bins over `range` (default: the values' range; the
   /// last bin includes its upper edge, values outside are not counted).
   Axes& histogram(const std::vector<double>& values, int bins, std::string label = {}, int colour = -1,

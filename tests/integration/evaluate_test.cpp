@@ -1,0 +1,123 @@
+// One trial of `evaluate` (app/evaluate.hpp) on the simulator: the same seed gives the same record,
+// the phase boundaries come in order, the outcome agrees with where the object ended, a trial
+// stops at its time limit; and failure reasons group without their numbers.
+#include "../unit/model/model_fixture.hpp"
+
+#include "evaluate.hpp"
+
+#include "hs/sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace hs::app {
+namespace {
+
+Trial task_trial(const std::string& file, PersonaChoice persona, std::uint64_t seed) {
+  Trial t;
+  t.scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios" / file);
+  t.scenario.persona = persona;
+  t.seed = seed;
+  return t;
+}
+
+EvaluationRecord run(const Trial& trial, const EvaluateLimits& limits = {}) {
+  const Params params;
+  return run_evaluation_trial(test::floka(), params, trial,
+                              std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory, limits);
+}
+
+void expect_same(const EvaluationRecord& a, const EvaluationRecord& b) {
+  EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.end, b.end);
+  EXPECT_EQ(a.end_time, b.end_time);
+  EXPECT_EQ(a.final_holder, b.final_holder);
+  EXPECT_EQ(a.trigger, b.trigger);
+  EXPECT_EQ(a.trigger_time, b.trigger_time);
+  EXPECT_EQ(a.transfers, b.transfers);
+  EXPECT_EQ(a.regrasps, b.regrasps);
+  EXPECT_EQ(a.reach_start, b.reach_start);
+  EXPECT_EQ(a.close_time, b.close_time);
+  EXPECT_EQ(a.transfer_end, b.transfer_end);
+  EXPECT_EQ(a.retreat_end, b.retreat_end);
+  const bool both_nan = std::isnan(a.min_palm_distance) && std::isnan(b.min_palm_distance);
+  if (!both_nan) {
+    EXPECT_EQ(a.min_palm_distance, b.min_palm_distance);
+  }
+}
+
+TEST(Evaluate, ATrialIsDeterministicAndConsistent) {
+  const Trial trial = task_trial("task04_visual_take.yaml", PersonaChoice::kExpert, 12);
+  const EvaluationRecord r = run(trial);
+  expect_same(r, run(trial));
+
+  EXPECT_TRUE(r.robot_gives) << "the person takes in task 4";
+  EXPECT_LE(r.end_time, std::min(trial.scenario.duration, EvaluateLimits{}.max_duration) + 1e-9);
+  EXPECT_FALSE(r.reason.empty());
+  // the phase boundaries are in order wherever they exist
+  const std::vector<std::optional<Seconds>> order = {r.base_reach_entry, r.reach_start, r.reach_end(), r.transfer_end,
+                                                     r.retreat_end};
+  std::optional<Seconds> before;
+  for (const auto& t : order) {
+    if (!t) continue;
+    if (before) {
+      EXPECT_LE(*before, *t + 1e-9);
+    }
+    before = t;
+  }
+  if (r.transfer_entry && r.reach_start) {
+    EXPECT_LE(*r.reach_start, *r.transfer_entry + 1e-9);
+  }
+  if (r.in_motion) {
+    EXPECT_TRUE(r.trigger.has_value());
+  }
+  // the outcome agrees with the object
+  switch (r.outcome) {
+    case TrialOutcome::kSuccess:
+      EXPECT_EQ(r.final_holder, "human");
+      EXPECT_TRUE(r.final_phase == HandoverPhase::kIdle || r.final_phase == HandoverPhase::kRetreat);
+      EXPECT_FALSE(r.drop_time.has_value());
+      break;
+    case TrialOutcome::kDrop:
+      EXPECT_TRUE(r.drop_time.has_value() || r.final_holder == "floor");
+      break;
+    case TrialOutcome::kStuck:
+      EXPECT_TRUE(r.final_phase == HandoverPhase::kHeld || r.final_phase == HandoverPhase::kStopped ||
+                  r.final_holder == "both");
+      break;
+    case TrialOutcome::kMissed:
+      EXPECT_NE(r.final_holder, "human");
+      break;
+  }
+  if (r.outcome == TrialOutcome::kSuccess && r.transfer_end && r.retreat_end) {
+    EXPECT_GT(r.reach_s(), 0.0);
+    EXPECT_GT(r.transfer_s(), 0.0);
+    EXPECT_GT(r.retreat_s(), 0.0);
+  }
+}
+
+TEST(Evaluate, ATrialStopsAtItsTimeLimit) {
+  EvaluateLimits limits;
+  limits.max_duration = 2.5;  // the person is still on the way: nothing can have changed hands
+  const EvaluationRecord r = run(task_trial("task02_random_take.yaml", PersonaChoice::kNaive, 3), limits);
+  EXPECT_EQ(r.end, TrialEnd::kDuration);
+  EXPECT_NEAR(r.end_time, 2.5, 0.011);
+  EXPECT_NE(r.outcome, TrialOutcome::kSuccess);
+  EXPECT_FALSE(r.transfer_end.has_value());
+  EXPECT_TRUE(std::isnan(r.retreat_s()));
+}
+
+TEST(Evaluate, ReasonsGroupWithoutTheirNumbers) {
+  EXPECT_EQ(reason_group("adapt -> retreat: reach_failed (timeout: not within 0.045 m after 6 s (0.0964872 m left))"),
+            "adapt -> retreat: reach_failed (timeout: not within # m after # s (# m left))");
+  EXPECT_EQ(reason_group("collide (torso_upper - right_upper_arm), joint right_arm_j3 at -1.5e-3 rad"),
+            "collide (torso_upper - right_upper_arm), joint right_arm_j3 at # rad");
+  EXPECT_EQ(reason_group("released"), "released");
+  EXPECT_EQ(reason_group("12"), "#");
+  EXPECT_EQ(reason_group(""), "");
+}
+
+}  // namespace
+}  // namespace hs::app
