@@ -18,10 +18,11 @@ add_executable(handover-studio
   evaluate.cpp
   cmd_evaluate.cpp
   progress.cpp
+  cmd_serve.cpp
 )
 find_package(glfw3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-target_link_libraries(handover-studio PRIVATE hs::core hs::viz hs_bench_cases CLI11::CLI11 spdlog::spdlog glfw
+target_link_libraries(handover-studio PRIVATE hs::core hs::viz hs::mr hs_bench_cases CLI11::CLI11 spdlog::spdlog glfw
                                               PkgConfig::IMGUI Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(handover-studio PRIVATE HS_DEFAULT_ASSET_ROOT="${PROJECT_SOURCE_DIR}")
 hs_warnings(handover-studio)

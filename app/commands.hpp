@@ -114,6 +114,18 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 /// The robot model of the parameters (warnings logged).
 RobotModel load_robot(const Context& ctx);
 
+// serve: the simulator streamed headless over MQTT (docs/mr_protocol.md)
+struct ServeArgs {
+  std::string mqtt_url;  ///< mqtt://HOST:PORT (mqtts:// for TLS)
+  std::filesystem::path scenario = "config/scenarios/task01_random_give.yaml";
+  std::string site = "lab", robot_id = "floka";
+  std::optional<double> duration;  ///< wall seconds; none: until SIGINT / SIGTERM
+  std::optional<std::uint64_t> seed;
+  std::filesystem::path mqtt_config = "config/mqtt/client.yaml";
+  std::optional<int> http_port;  ///< overrides http.port of the config (0: any free port)
+};
+int serve(const Context& ctx, const ServeArgs& args);
+
 // bench: Google Benchmark over the registered cases, with a ratio table against the references
 int bench(const Context& ctx, const std::vector<std::string>& benchmark_args);
 

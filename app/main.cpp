@@ -169,6 +169,25 @@ int main(int argc, char** argv) {
   rmap->add_flag("--carrying", rmap_args.carrying, "with the object in the hand");
   rmap->add_flag("--no-3d", rmap_args.no_3d, "skip the off-screen 3D view");
 
+  // serve
+  auto* serve_cmd = cli.add_subcommand("serve", "stream the simulator headless over MQTT to mixed-reality clients (docs/mr_protocol.md)");
+  ServeArgs serve_args;
+  std::string serve_scenario = serve_args.scenario.string(), serve_config = serve_args.mqtt_config.string();
+  double serve_duration = 0;
+  std::uint64_t serve_seed = 0;
+  int serve_http_port = 0;
+  serve_cmd->add_option("--mqtt", serve_args.mqtt_url, "broker: mqtt://HOST:PORT (mqtts:// for TLS)")->required();
+  serve_cmd->add_option("--scenario", serve_scenario, "scenario YAML")->capture_default_str();
+  serve_cmd->add_option("--site", serve_args.site, "site name (a topic level)")->capture_default_str();
+  serve_cmd->add_option("--robot-id", serve_args.robot_id, "robot name (a topic level)")->capture_default_str();
+  auto* o_serve_duration = serve_cmd->add_option("--duration", serve_duration, "stop after this many wall seconds")
+                               ->check(CLI::Range(0.1, 1e7));
+  auto* o_serve_seed = serve_cmd->add_option("--seed", serve_seed, "first random seed (default: the scenario's)");
+  serve_cmd->add_option("--mqtt-config", serve_config, "connection settings: user, password file/variable, TLS, HTTP")
+      ->capture_default_str();
+  auto* o_serve_http = serve_cmd->add_option("--http-port", serve_http_port, "HTTP asset port (0: any free port)")
+                           ->check(CLI::Range(0, 65535));
+
   // bench
   auto* bench = cli.add_subcommand("bench", "benchmarks against their references (Google Benchmark flags pass through)");
   bench->allow_extras();
@@ -254,6 +273,14 @@ int main(int argc, char** argv) {
     if (*rmap) {
       rmap_args.out = rmap_out;
       return reach_map(ctx, rmap_args);
+    }
+    if (*serve_cmd) {
+      serve_args.scenario = serve_scenario;
+      serve_args.mqtt_config = serve_config;
+      if (*o_serve_duration) serve_args.duration = serve_duration;
+      if (*o_serve_seed) serve_args.seed = serve_seed;
+      if (*o_serve_http) serve_args.http_port = serve_http_port;
+      return serve(ctx, serve_args);
     }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
   } catch (const hs::InputError& e) {

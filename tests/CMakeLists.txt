@@ -111,3 +111,27 @@ hs_test_suite(hs_evaluate_tests LIBS hs::core SOURCES
   ${PROJECT_SOURCE_DIR}/app/session.cpp
 )
 target_include_directories(hs_evaluate_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+
+# mr_bridge/: the protocol's encoders and decoders, the validation of incoming messages, the
+# publish queues, the connection settings and the HTTP asset server, all in memory.
+hs_test_suite(hs_mr_tests LIBS hs::mr SOURCES unit/mr/codec_test.cpp)
+target_link_libraries(hs_mr_tests PRIVATE nlohmann_json::nlohmann_json)
+
+# mr_bridge/ against a real Mosquitto started by each test on a free loopback port (the
+# repository's broker template, ACL and password script): the Scene reconstructed by a subscriber,
+# retained topics, a broker restart, bad messages, access control.
+find_program(MOSQUITTO_EXE mosquitto PATHS /usr/sbin)
+if(MOSQUITTO_EXE)
+  find_package(PahoMqttCpp REQUIRED)
+  hs_test_suite(hs_mr_broker_tests LIBS hs::mr SOURCES
+    integration/mr_broker_test.cpp
+    ${PROJECT_SOURCE_DIR}/app/session.cpp
+  )
+  target_include_directories(hs_mr_broker_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  target_link_libraries(hs_mr_broker_tests PRIVATE PahoMqttCpp::paho-mqttpp3 nlohmann_json::nlohmann_json)
+  target_compile_definitions(hs_mr_broker_tests PRIVATE HS_EXE="$<TARGET_FILE:handover-studio>"
+                                                       HS_MOSQUITTO="${MOSQUITTO_EXE}")
+  add_dependencies(hs_mr_broker_tests handover-studio)
+else()
+  message(WARNING "mosquitto not found: the MQTT broker tests (hs_mr_broker_tests) are not built (apt install mosquitto)")
+endif()

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Starts the handover-studio broker in the foreground: fills in mosquitto.conf.in with the ports
+# and the password file made by make_passwords.sh, then runs mosquitto on it.
+#
+# Usage: config/mqtt/run_broker.sh [--mqtt-port N] [--ws-port N] [--dir DIR]
+#   defaults: MQTT 1883 on 127.0.0.1, WebSockets 9001, DIR as in make_passwords.sh
+#   (created with fresh passwords when DIR/passwd does not exist yet).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+mqtt_port=1883 ws_port=9001 bind=127.0.0.1
+dir=${XDG_CONFIG_HOME:-$HOME/.config}/handover-studio/mqtt
+while (($#)); do
+  case $1 in
+    --mqtt-port) mqtt_port=$2; shift 2 ;;
+    --ws-port) ws_port=$2; shift 2 ;;
+    --bind) bind=$2; shift 2 ;;
+    --dir) dir=$2; shift 2 ;;
+    *) echo "usage: $0 [--mqtt-port N] [--ws-port N] [--bind ADDR] [--dir DIR]" >&2; exit 2 ;;
+  esac
+done
+[[ -f $dir/passwd ]] || "$here/make_passwords.sh" "$dir"
+# run as whoever starts it (as root mosquitto would switch to its own user, which cannot read DIR)
+user_line="user $(id -un)"
+sed -e "s|@PASSWORD_FILE@|$dir/passwd|" -e "s|@ACL_FILE@|$here/acl|" -e "s|@USER_LINE@|$user_line|" \
+    -e "s|@MQTT_PORT@|$mqtt_port|" -e "s|@MQTT_BIND@|$bind|" -e "s|@WS_PORT@|$ws_port|" \
+    "$here/mosquitto.conf.in" >"$dir/mosquitto.conf"
+echo "run_broker: MQTT on $bind:$mqtt_port, WebSockets on port $ws_port; the studio's password: $dir/studio.pass"
+broker=$(command -v mosquitto || echo /usr/sbin/mosquitto)  # /usr/sbin may not be on a user's PATH
+exec "$broker" -c "$dir/mosquitto.conf"
