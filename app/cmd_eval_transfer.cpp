@@ -37,8 +37,8 @@ struct Record {
   bool false_trigger = false, missed = false, late = false, dropped = false;
   int regrasps = 0;
   std::optional<Vec3> hand_in_frame;  ///< tracked hand at contact, in the handover frame (offset calibration)
-  /// object minus tracked hand in the handover frame, every tick the robot's hand is within 0.1 m
-  /// of the object: the visual trigger's hand offset of this trial's arm (`arm`)
+  /// object minus tracked hand in the approach frame (x towards the robot's torso, z up), every
+  /// tick the robot's hand is within 0.1 m of the object: the visual trigger's hand offset
   std::vector<Vec3> object_from_hand;
   Side arm = Side::kRight;
   std::string outcome;  ///< "transferred", "dropped", "missed", "no contact", ...
@@ -57,6 +57,7 @@ Record run_trial(const RobotModel& model, const Params& base, const Trial& trial
   r.giving = world.object().holder == ObjectHolder::kRobot;
   const int hf_link[2] = {model.require_link(params.model.frames.handover_right),
                           model.require_link(params.model.frames.handover_left)};
+  const int torso_link = model.require_link(params.model.frames.torso_upper);
   const double end = std::min(trial.scenario.duration, 25.0);
   Seconds done_at = -1;
   std::ofstream trace;
@@ -97,8 +98,15 @@ Record run_trial(const RobotModel& model, const Params& base, const Trial& trial
       const Iso3 frame = model.relative_pose(session.perception().scene_builder().joint_positions(), hf);
       const auto& track = session.perception().tracker().result();
       const Vec3 object = world.object().pose.translation();
-      if (track.state == TrackState::kTracking && now - track.stamp < 0.1 && (object - frame.translation()).norm() < 0.1)
-        r.object_from_hand.push_back(frame.linear().transpose() * (object - track.position));
+      if (track.state == TrackState::kTracking && now - track.stamp < 0.1 && (object - frame.translation()).norm() < 0.1) {
+        // in the approach frame (x: from the hand horizontally towards the robot's torso, z: up)
+        Vec3 x = model.relative_pose(session.perception().scene_builder().joint_positions(), torso_link).translation() -
+                 track.position;
+        x.z() = 0.0;
+        x.normalize();
+        const Vec3 d = object - track.position;
+        r.object_from_hand.emplace_back(d.dot(x), d.dot(Vec3::UnitZ().cross(x)), d.z());
+      }
       r.arm = session.motion().arm();
     }
     if (world.object().holder == ObjectHolder::kFalling || world.object().holder == ObjectHolder::kFloor)
@@ -207,7 +215,7 @@ int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool tra
       }
     if (!hx.empty()) j["hand_in_handover_frame_at_contact_median_m"] = {median(hx), median(hy), median(hz)};
     j["hand_in_handover_frame_samples"] = hx.size();
-    // the hand offset per arm and role: the median of object - tracked hand in the handover frame
+    // the hand offset per arm and role: the median of object - tracked hand in the approach frame
     nlohmann::json offsets;
     for (Side arm : {Side::kRight, Side::kLeft})
       for (bool giving : {true, false}) {
@@ -223,7 +231,7 @@ int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool tra
         offsets[std::string(to_string(arm)) + (giving ? "_gives" : "_receives")] = {
             {"median_m", {median(ox), median(oy), median(oz)}}, {"samples", ox.size()}};
       }
-    j["object_from_hand_in_handover_frame"] = offsets;
+    j["object_from_hand_in_approach_frame"] = offsets;
     return std::pair{j, latency};
   };
   auto [summary, latency] = figures(1.0);

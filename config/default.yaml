@@ -187,6 +187,9 @@ prediction:
     onset_search: 0.25  # reach start fitted within this much around its first estimate [s] range 0..1 (live)
     onset_samples: 3  # samples above onset_speed in a row range 1..30 (live)
     onset_min_rise: 0.04  # minimum hand travel towards the robot for an onset [m] range 0..0.5 (live)
+    presented_extent: 0.3  # a tracked hand this far out from the person's body, held still, counts as the onset [m] range 0.05..2 (live)
+    presented_still: 0.04  # a presented hand stays within this of where it came to rest [m] range 0.005..0.3 (live)
+    presented_time: 0.6  # a hand held out and still this long counts as the onset [s] range 0.05..10 (live)
     onset_moving_rise: 0.1  # hand travel needed for an onset when the hand was never seen at rest [m] range 0..1 (live)
     usable_after: 0.35  # t_s - t_0: the integrated OTP stays static before (eq 8.10) [s] range 0..3 (live)
     lock_distance: 0.06  # integrated OTP locks to the hand this close to it [m] range 0..0.5 (live)
@@ -206,7 +209,7 @@ motion:
     rate: 100  # adaption cycles per second [Hz] range 10..1000
     damping: 0.1  # lambda of the damped least squares (eq 7.5) range 1e-04..2 (live)
     goal_damping: 0.8  # share of the remaining goal error commanded per cycle range 0.01..1 (live)
-    rotation_priority: 0.3  # weight of the orientation goal against the position goal range 0..1 (live)
+    rotation_priority: 0.3  # gain of the orientation goal, solved in the position goal's null space (0: position only) range 0..1 (live)
     posture_gain: 1  # null-space pull of the adaption towards the base trajectory's final joints [1/s] range 0..20 (live)
     command_duration: 0.25  # time_from_start of each adaption command [s] range 0.02..2 (live)
     velocity_scale: 1  # runtime scale of the adaption's speed range 0..2 (live)
@@ -215,6 +218,9 @@ motion:
     converge_distance: 0.045  # the reach is done this close to the goal [m] range 0.005..0.3 (live)
     timeout: 6  # a reach that has not converged after this long stops [s] range 0.5..60 (live)
     resume_delay: 0.3  # the stack takes a collision-stopped adaption up again after this (timeouts at once) [s] range 0..10 (live)
+    clearance: 0.01  # the adapting arm keeps this far from the rest of the robot [m] range 0..0.2 (live)
+    influence: 0.05  # below this gap to the body the adaption's approach is slowed (velocity damper) [m] range 0..0.5 (live)
+    clearance_gain: 5  # the gap to the body may shrink at gain * (gap - clearance) [1/s] range 0..100 (live)
     blend_before_end: 0.2  # the adaption takes over this long before the base trajectory ends [s] range 0..1 (live)
   retreat:
     planning_time: 1  # planner budget per attempt [s] range 0.01..30 (live)
@@ -240,8 +246,7 @@ transfer:
     signal_offset: 0.5  # offset of the divisor of the force signal range 0.01..5 (live)
     include_z: true  # the signal also takes the sensor's z force (along the hand, where pulls act in our handover pose); the thesis: x and y only (live)
   visual:
-    hand_offset: [-0.04, 0.015, -0.09]  # shift of the tracked hand in the right handover frame (to where the object is) [m] range -0.3..0.3 (live)
-    hand_offset_left: [0.01, 0.005, -0.045]  # shift of the tracked hand in the left handover frame [m] range -0.3..0.3 (live)
+    hand_offset: [0.01, 0, -0.065]  # object relative to the tracked hand (x towards the robot, z up) [m] range -0.3..0.3 (live)
     distance: 0.04  # hand to handover frame distance that counts as near [m] range 0.005..0.3 (live)
     consecutive: 20  # tracker updates in a row that must be near range 1..200 (live)
     max_age: 0.5  # tracker data older than this is ignored [s] range 0.01..5 (live)

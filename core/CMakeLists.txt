@@ -24,6 +24,7 @@ add_library(hs_core
   src/stack/motion_stage.cpp
   src/stack/transfer_stage.cpp
   src/stack/gaze_stage.cpp
+  src/stack/gesture_stage.cpp
   src/stack/handover_stack.cpp
   src/perception/self_filter.cpp
   src/perception/organized.cpp
@@ -33,6 +34,7 @@ add_library(hs_core
   src/prediction/otp.cpp
   src/motion/base_trajectory.cpp
   src/motion/adaption.cpp
+  src/motion/arm_validity.cpp
   src/motion/reach.cpp
   src/motion/retreat.cpp
   src/transfer/filters.cpp

@@ -1,6 +1,7 @@
 #include "hs/gesture/gestures.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/motion/arm_validity.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -48,37 +49,6 @@ VecX urdf_speed_limit(const KinematicChain& chain) {
 namespace {
 
 // Links that move with the chain's joints (the free arm and its hand).
-std::vector<bool> moved_by(const RobotModel& model, const KinematicChain& chain) {
-  std::vector<bool> joint_in_chain(model.joints().size(), false);
-  for (int v : chain.model_variables())
-    joint_in_chain[static_cast<std::size_t>(model.variable_joints()[static_cast<std::size_t>(v)])] = true;
-  std::vector<bool> moved(model.links().size(), false);
-  for (std::size_t l = 0; l < model.links().size(); ++l) {
-    for (int j = model.links()[l].parent_joint; j >= 0;) {
-      if (joint_in_chain[static_cast<std::size_t>(j)]) {
-        moved[l] = true;
-        break;
-      }
-      j = model.links()[static_cast<std::size_t>(model.joints()[static_cast<std::size_t>(j)].parent_link)].parent_joint;
-    }
-  }
-  return moved;
-}
-
-// The collision model of the clearance: the robot's, with only the pairs between the free arm
-// and the rest, so the closest pair is always one the free arm's motion can change (the arm's own
-// pairs, e.g. finger to finger, are left to the full check).
-CollisionParams free_arm_pairs_only(const RobotModel& model, const std::vector<bool>& moved, CollisionParams p) {
-  const auto& links = model.links();
-  for (std::size_t a = 0; a < links.size(); ++a) {
-    if (links[a].collisions.empty()) continue;
-    for (std::size_t b = a + 1; b < links.size(); ++b)
-      if (moved[a] == moved[b] && !links[b].collisions.empty())
-        p.allowed_pairs.push_back(links[a].name + ":" + links[b].name);
-  }
-  return p;
-}
-
 }  // namespace
 
 SecondArmGesture::SecondArmGesture(const RobotModel& model, const Params& params, Side arm, VecX neutral,
@@ -92,7 +62,7 @@ SecondArmGesture::SecondArmGesture(const RobotModel& model, const Params& params
       controller_(controller_of(arm)),
       neutral_(std::move(neutral)),
       checker_(checker),
-      clearance_(model, free_arm_pairs_only(model, moved_by(model, chain_), params.model.collision)),
+      clearance_(model, arm_pairs_only(model, moved_by(model, chain_), params.model.collision)),
       torso_link_(model.require_link(params.model.frames.torso_upper)),
       base_link_(model.require_link(params.model.frames.base)) {
   HS_ASSERT(neutral_.size() == chain_.dof(), "neutral pose of the wrong size");
@@ -213,30 +183,8 @@ void SecondArmGesture::choose_goal(const Vec3& goal, const Vec3& palm, const Vec
 
 VecX SecondArmGesture::keep_clear(const VecX& q, const VecX& dq, double gain, const VecX& robot_q,
                                   const SecondArmParams& p, double* distance) {
-  if (distance) *distance = std::numeric_limits<double>::infinity();
-  if (p.influence <= 0.0) return dq;
-  VecX full = robot_q;
-  chain_.insert(q, full);
-  const double d = clearance_.min_distance(full, distance ? &closest_ : nullptr);
-  if (distance) *distance = d;
-  if (d >= p.influence) return dq;
-  // the gap's joint gradient by forward differences
-  constexpr double kStep = 1e-4;  // [rad]
-  VecX g(chain_.dof());
-  for (int i = 0; i < chain_.dof(); ++i) {
-    VecX qi = q;
-    qi[i] += kStep;
-    chain_.insert(qi, full);
-    g[i] = (clearance_.min_distance(full) - d) / kStep;
-  }
-  const double gg = g.squaredNorm();
-  if (!(gg > 1e-12)) return dq;  // touching (d = 0) or flat: nothing to steer by
-  // velocity damper: the gap may shrink by at most gain * (d - clearance); the smallest change of
-  // dq that keeps to it
-  const double floor = -gain * (d - p.clearance);
-  const double rate = g.dot(dq);
-  if (rate >= floor) return dq;
-  return dq + g * ((floor - rate) / gg);
+  return hs::keep_clear(chain_, clearance_, robot_q, q, dq, gain, p.clearance, p.influence, distance,
+                        distance ? &closest_ : nullptr);
 }
 
 std::optional<JointTrajectory> SecondArmGesture::advance(const VecX& desired, const VecX& robot_q,

@@ -1,6 +1,7 @@
 #include "hs/motion/adaption.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/motion/arm_validity.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -50,8 +51,9 @@ VecX adaption_speed_limit(const KinematicChain& chain, const AdaptionParams& p) 
   return limit;
 }
 
-Adaption::Adaption(const KinematicChain& chain, std::string controller, const SelfCollisionChecker& checker)
-    : chain_(chain), controller_(std::move(controller)), checker_(checker) {}
+Adaption::Adaption(const KinematicChain& chain, std::string controller, const SelfCollisionChecker& checker,
+                   const SelfCollisionChecker* clearance)
+    : chain_(chain), controller_(std::move(controller)), checker_(checker), clearance_(clearance) {}
 
 void Adaption::start(const Vec3& goal, const VecX& q_start, const Iso3& bt_end) {
   HS_ASSERT(q_start.size() == chain_.dof(), "adaption start of the wrong size");
@@ -81,31 +83,73 @@ Adaption::Step Adaption::step(const VecX& robot_q, const AdaptionParams& p) {
   const double share = std::min(1.0, p.goal_damping * dt / p.command_duration);
   const VecX limit = adaption_speed_limit(chain_, p) * dt;
   const Eigen::Index n = chain_.dof();
-  // one step with the joints in `locked` held (their Jacobian columns removed)
-  const auto solve = [&](const std::vector<bool>& locked) {
-    Mat6X jl = j;
+  // the velocity damper's constraint at the reference (only this arm's pairs with the rest)
+  const GapConstraint gap = clearance_ ? gap_constraint(chain_, *clearance_, robot_q, q_ref_,
+                                                        std::min(1.0, p.clearance_gain * dt), p.clearance, p.influence)
+                                       : GapConstraint{};
+  out.gap = gap.gap;
+  // one step with the joints in `locked` held (their Jacobian columns removed). Strict task
+  // priority (Nakamura; Siciliano & Slotine): the position by eq 7.5 first; the orientation only in
+  // what the position leaves free, so that an orientation the arm cannot hold there never keeps
+  // the hand off the goal (a weighted compromise left the left hand 5 cm short across the
+  // midline); the posture in what both leave free.
+  const auto solve = [&](const std::vector<bool>& locked, bool orient) {
+    MatX jl = j;
     for (Eigen::Index i = 0; i < n; ++i)
       if (locked[static_cast<std::size_t>(i)]) jl.col(i).setZero();
-    VecX dq = dls_step(jl, share * e, p.damping, p.rotation_priority);
-    // the secondary task in the null space of the (weighted) primary one: stay near the posture
-    // the BT ended in, which the database made collision-free and readable
-    if (p.posture_gain > 0.0) {
-      // the exact projector I - J+ J (undamped: a damped one leaks into the primary task and
-      // leaves the hand short of the goal); only the rows the primary task uses
-      MatX jt = p.rotation_priority > 0.0 ? MatX(jl) : MatX(jl.topRows<3>());
-      if (p.rotation_priority > 0.0) jt.bottomRows(3) *= p.rotation_priority;
-      const Eigen::CompleteOrthogonalDecomposition<MatX> cod(jt);
-      const MatX null = MatX::Identity(n, n) - cod.pseudoInverse() * jt;
-      dq += null * (std::min(1.0, p.posture_gain * dt) * (posture_ - q_ref_));
+    const MatX jp = jl.topRows(3), jr = jl.bottomRows(3);
+    const double l2 = p.damping * p.damping;
+    const Vec3 ep = share * e.head<3>();
+    VecX dq = jp.transpose() * (jp * jp.transpose() + l2 * Mat3::Identity()).ldlt().solve(ep);
+    // the exact projectors I - J+ J (undamped: a damped one leaks into the task above it)
+    const MatX eye = MatX::Identity(n, n);
+    MatX null = eye - Eigen::CompleteOrthogonalDecomposition<MatX>(jp).pseudoInverse() * jp;
+    VecX lower = VecX::Zero(n);  // what the lower-priority tasks add
+    if (orient && p.rotation_priority > 0.0) {
+      const MatX jrn = jr * null;  // its columns lie in the position's null space
+      const Vec3 er = p.rotation_priority * share * e.tail<3>() - jr * dq;
+      lower += jrn.transpose() * (jrn * jrn.transpose() + l2 * Mat3::Identity()).ldlt().solve(er);
+      MatX both(6, n);
+      both << jp, jr;
+      null = eye - Eigen::CompleteOrthogonalDecomposition<MatX>(both).pseudoInverse() * both;
     }
+    // last: stay near the posture the BT ended in, which the database made collision-free and
+    // readable
+    if (p.posture_gain > 0.0) lower += null * (std::min(1.0, p.posture_gain * dt) * (posture_ - q_ref_));
     for (Eigen::Index i = 0; i < n; ++i)
-      if (locked[static_cast<std::size_t>(i)]) dq[i] = 0.0;
+      if (locked[static_cast<std::size_t>(i)]) dq[i] = lower[i] = 0.0;
     dq *= p.velocity_scale;
-    // the speed clamp scales the step as a whole, so the hand keeps its direction
+    lower *= p.velocity_scale;
+    // the speed clamp, by priority: the position step is scaled as a whole (the hand keeps its
+    // direction); the lower tasks get what is left of each joint's speed
     double over = 1.0;
     for (Eigen::Index i = 0; i < n; ++i) over = std::max(over, std::abs(dq[i]) / limit[i]);
-    if (!std::isfinite(over)) dq.setZero();  // numerical trouble: stand still rather than jump
-    else dq /= over;
+    if (!std::isfinite(over) || !lower.allFinite()) return q_ref_;  // numerical trouble: stand still
+    dq /= over;
+    double room = over > 1.0 ? 0.0 : 1.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (lower[i] > 0.0) room = std::min(room, (limit[i] - dq[i]) / lower[i]);
+      if (lower[i] < 0.0) room = std::min(room, (-limit[i] - dq[i]) / lower[i]);
+    }
+    dq += std::max(0.0, room) * lower;
+    // near the body the damper comes first: the gap may shrink only so fast; the position is then
+    // solved in what the constraint leaves free (the elbow gives way, the hand keeps heading for
+    // the goal instead of being pushed off it), the lower tasks wait
+    if (!gap.allows(dq)) {
+      VecX c = gap.gradient;
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (locked[static_cast<std::size_t>(i)]) c[i] = 0.0;
+      const double cc = c.squaredNorm();
+      if (cc > 1e-12) {
+        const VecX dq0 = c * (gap.floor / cc);
+        const MatX a = jp * (eye - c * c.transpose() / cc);
+        dq = dq0 + a.transpose() * (a * a.transpose() + l2 * Mat3::Identity()).ldlt().solve(p.velocity_scale * ep - jp * dq0);
+        double again = 1.0;
+        for (Eigen::Index i = 0; i < n; ++i) again = std::max(again, std::abs(dq[i]) / limit[i]);
+        if (!std::isfinite(again)) return q_ref_;
+        dq /= again;
+      }
+    }
     return VecX((q_ref_ + dq).cwiseMax(chain_.lower()).cwiseMin(chain_.upper()));
   };
   const auto collides = [&](const VecX& target) {
@@ -115,21 +159,24 @@ Adaption::Step Adaption::step(const VecX& robot_q, const AdaptionParams& p) {
   };
 
   std::vector<bool> locked(static_cast<std::size_t>(n), false);
-  out.target = solve(locked);
+  out.target = solve(locked, true);
   if (collides(out.target)) {
-    // use the redundancy: hold the joint that moves most towards the collision (largest step
-    // first) and let the others reach the goal; hold the arm only when no single lock helps
+    // use the redundancy: first let the hand's orientation go (the BT's one may be what turns the
+    // arm into the body), then also hold the joint that moves most towards the collision (largest
+    // step first) and let the others reach the goal; hold the arm only when nothing helps
     const VecX first = out.target;
     std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
     for (Eigen::Index i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
     std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
       return std::abs(first[a] - q_ref_[a]) > std::abs(first[b] - q_ref_[b]);
     });
-    bool found = false;
+    out.target = solve(locked, false);
+    bool found = !collides(out.target);
     for (Eigen::Index i : order) {
+      if (found) break;
       std::fill(locked.begin(), locked.end(), false);
       locked[static_cast<std::size_t>(i)] = true;
-      out.target = solve(locked);
+      out.target = solve(locked, false);
       if (!collides(out.target)) {
         out.locked_joint = static_cast<int>(i);
         found = true;

@@ -11,8 +11,12 @@ namespace hs {
 
 std::string arm_controller(Side arm) { return arm == Side::kRight ? "right_arm" : "left_arm"; }
 
-Reach::Reach(const BtDatabase& database, Side arm, const SelfCollisionChecker& checker)
-    : db_(database), arm_(arm), checker_(checker), adaption_(database.chain(arm), arm_controller(arm), checker) {}
+Reach::Reach(const BtDatabase& database, Side arm, const SelfCollisionChecker& checker,
+             const SelfCollisionChecker* clearance)
+    : db_(database),
+      arm_(arm),
+      checker_(checker),
+      adaption_(database.chain(arm), arm_controller(arm), checker, clearance) {}
 
 bool Reach::active() const {
   return status_ == ReachStatus::kBaseTrajectory || status_ == ReachStatus::kAdapting ||

@@ -306,10 +306,11 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       break;
     }
     case HumanPhase::kTransfer: {
-      // the robot's hand stays short of the handover (it cannot reach further): step closer
-      // once, by the gap, as people do
+      // the robot's hand came out and stopped short of the handover (it cannot reach further):
+      // step closer once, by the gap, as people do (not while the robot has not moved yet)
       const bool waiting = giver_ ? grip_ : !grip_;  // the object has not changed hands yet
-      if (!stepped_ && waiting && t - phase_start_ > 2.5) {
+      const bool robot_stopped = robot_motion_onset_ >= 0 && robot_still_since_ >= 0 && t - robot_still_since_ >= 1.0;
+      if (!stepped_ && waiting && robot_stopped && t - phase_start_ > 2.5) {
         const Vec3 gap = horizontal(robot_hand.handover.translation() - (giver_ ? object_c : palm_));
         const Vec3 towards = horizontal(view.robot_torso) - horizontal(body_.root);
         const double along = gap.dot(unit_or(towards, Vec3::Zero()));

@@ -20,6 +20,7 @@ HandoverStack::HandoverStack(const RobotModel& model, const Params& params, cons
       motion_(model, params, bt_directory),
       transfer_(model, params),
       gaze_(model, params),
+      gestures_(model, params, motion_.database().ready(Side::kRight), motion_.database().ready(Side::kLeft)),
       behavior_(params.behavior),
       hand_left_link_(model.require_link(params.model.frames.handover_left)),
       hand_right_link_(model.require_link(params.model.frames.handover_right)) {
@@ -45,7 +46,7 @@ BehaviorInputs HandoverStack::behavior_inputs(Seconds now, bool carrying, bool r
   in.person_engaged = perception_.started_at().has_value();
   in.robot_carries = carrying;
   const OtpPrediction& latest = prediction_.latest();
-  in.onset = prediction_.initiated() && latest.reaching;
+  in.onset = prediction_.initiated() && (latest.reaching || prediction_.presented());
   in.static_otp = prediction_.initiated() && latest.static_otp.has_value();
   const Reach& r = motion_.reach();
   in.reach_base = r.status() == ReachStatus::kBaseTrajectory;
@@ -174,6 +175,20 @@ Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::o
   if (!decision_.monitor) transfer_.stop();
   append(out, transfer_.step(now, batch, perception_, motion, decision_.operator_trigger));
   if (decision_.start_retreat) append(out, motion_.retreat(now, q));
+
+  GestureContext gestures;
+  gestures.phase = decision_.phase;
+  gestures.giving = carried_object.has_value();
+  gestures.reach_started = motion_.reach_started();
+  gestures.arm = motion_.arm();
+  gestures.reach_error = motion_.reach().error();
+  gestures.reached = motion_.reach().status() == ReachStatus::kReached;
+  gestures.object = carried_object;
+  // not in the tick the reach sets off (its BT command goes to the same arm)
+  gestures.readiness = decision_.readiness_motion && motion.trajectories.empty();
+  const bool person_left_of_robot = person_ && person_->position.y() > 0.0;
+  gestures.readiness_arm = carrying ? *carrying : person_left_of_robot ? Side::kLeft : Side::kRight;
+  append(out, gestures_.step(now, q, gestures));
   if (auto torso = torso_command(q)) out.trajectories.push_back(std::move(*torso));
 
   GazeContext gaze;
@@ -193,6 +208,7 @@ void HandoverStack::set_params(const Params& params) {
   motion_.set_params(params);
   transfer_.set_params(params);
   gaze_.set_params(params);
+  gestures_.set_params(params);
   behavior_.set_params(params.behavior);
 }
 

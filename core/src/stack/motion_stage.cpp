@@ -1,5 +1,6 @@
 #include "hs/stack/motion_stage.hpp"
 
+#include "hs/motion/arm_validity.hpp"
 #include "hs/transfer/visual_trigger.hpp"
 
 namespace hs {
@@ -14,19 +15,18 @@ MotionStage::MotionStage(const RobotModel& model, const Params& params, const st
       db_(model, params, bt_directory),
       checker_(model, params.model.collision),
       torso_link_(model.require_link(params.model.frames.torso_upper)) {
-  handover_link_[0] = model.require_link(params.model.frames.handover_right);
-  handover_link_[1] = model.require_link(params.model.frames.handover_left);
+  for (Side side : {Side::kRight, Side::kLeft})
+    clearance_.emplace_back(model, arm_pairs_only(model, moved_by(model, db_.chain(side)), params.model.collision));
   for (Side side : {Side::kRight, Side::kLeft}) {
     const int s = static_cast<int>(side);
-    reach_[s] = std::make_unique<Reach>(db_, side, checker_);
+    reach_[s] = std::make_unique<Reach>(db_, side, checker_, &clearance_[static_cast<std::size_t>(s)]);
     retreat_planner_[s] = std::make_unique<RetreatPlanner>(db_.chain(side), arm_controller(side), checker_);
   }
 }
 
-Vec3 MotionStage::goal_in_root(const Vec3& otp, const VecX& robot_q) const {
-  // where the object is when the hands meet: the hand plus the offset in the handover frame
-  const Iso3 frame = model_.relative_pose(robot_q, handover_link_[static_cast<int>(arm_)]);
-  return root_in_world_.inverse() * (otp + frame.linear() * hand_offset(params_.transfer.visual, arm_));
+Vec3 MotionStage::goal_in_root(const Vec3& otp) const {
+  // where the object is when the hands meet: below the hand, on the robot's side of it
+  return root_in_world_.inverse() * (otp + object_from_hand(params_.transfer.visual, otp, root_in_world_.translation()));
 }
 
 Side MotionStage::choose_arm(const Vec3& goal_in_root) const {
@@ -51,7 +51,7 @@ Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionSta
       reached_for_handover_ = true;
       root_in_world_ = model_.relative_pose(robot_q, torso_link_);
       arm_ = choose_arm(root_in_world_.inverse() * *otp);
-      const Vec3 goal = goal_in_root(*otp, robot_q);
+      const Vec3 goal = goal_in_root(*otp);
       if (auto bt = active().start(now, goal, robot_q, params_.motion)) {
         out.trajectories.push_back(std::move(*bt));
       } else if (active().status() == ReachStatus::kRejected) {
@@ -79,7 +79,7 @@ Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionSta
     }
   }
   if (!retreated_ && reached_for_handover_ && active().active() && out.trajectories.empty()) {
-    if (const auto otp = latest.best()) active().set_goal(goal_in_root(*otp, robot_q));
+    if (const auto otp = latest.best()) active().set_goal(goal_in_root(*otp));
     if (auto cmd = active().step(now, robot_q, params_.motion)) out.trajectories.push_back(std::move(*cmd));
   }
   return out;
@@ -117,7 +117,12 @@ void MotionStage::set_carrying(std::optional<Side> hand) {
   if (hand == carrying_) return;
   carrying_ = hand;
   checker_.detach();
-  if (hand) checker_.attach(held_object(model_, params_.model.frames, params_.object, *hand));
+  for (auto& c : clearance_) c.detach();
+  if (hand) {
+    const AttachedObject object = held_object(model_, params_.model.frames, params_.object, *hand);
+    checker_.attach(object);
+    clearance_[static_cast<std::size_t>(*hand)].attach(object);
+  }
 }
 
 void MotionStage::fill(Scene& scene) const {

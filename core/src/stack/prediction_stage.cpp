@@ -23,6 +23,8 @@ void PredictionStage::begin(Seconds now, const PerceptionStage& perception) {
   started_ = now;
   fed_ = now - 1e-6;
   initiated_ = false;
+  presented_ = false;
+  still_since_.reset();
   latest_ = {};
   history_.clear();
   dynamic_history_.clear();
@@ -67,6 +69,16 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
       initiated_ = true;
     }
     latest_ = predictor_->update(stamp, position);
+    // a hand held out and still: the person waits with it out (no reach left to see)
+    const OtpParams& p = params_.prediction.otp;
+    if (!still_since_ || (position - still_at_).norm() > p.presented_still) {
+      still_since_ = stamp;
+      still_at_ = position;
+    }
+    const auto person = perception.person();
+    const bool out = person && (position.head<2>() - *person).norm() >= p.presented_extent;
+    presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
+    if (presented_) latest_.integrated_otp = position;
     history_.push_back(latest_);
     if (latest_.dynamic_otp) {
       dynamic_history_.push_back(*latest_.dynamic_otp);

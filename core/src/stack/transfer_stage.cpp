@@ -8,7 +8,8 @@ namespace hs {
 
 TransferStage::TransferStage(const RobotModel& model, const Params& params)
     : model_(model),
-      params_(params) {
+      params_(params),
+      torso_link_(model.require_link(params.model.frames.torso_upper)) {
   for (Side side : {Side::kRight, Side::kLeft}) {
     const std::string& frame = side == Side::kRight ? params.model.frames.handover_right : params.model.frames.handover_left;
     Arm a{model.chain(params.model.frames.torso_upper, frame), model.require_link(frame),
@@ -66,10 +67,9 @@ Commands TransferStage::step(Seconds now, const SensorBatch& batch, const Percep
   const auto& history = perception.tracker().track_history();
   if (history.size() < seen_history_) seen_history_ = 0;  // the track restarted
   const bool tracking = perception.tracker().result().state == TrackState::kTracking;
-  VisualTriggerParams visual = params_.transfer.visual;
-  visual.hand_offset = hand_offset(params_.transfer.visual, arm_);
+  const Vec3 torso = model_.relative_pose(q, torso_link_).translation();
   for (std::size_t i = seen_history_; i < history.size(); ++i)
-    if (tracking) visual_.update(now, history[i].first, history[i].second, handover, visual);
+    if (tracking) visual_.update(now, history[i].first, history[i].second, handover, torso, params_.transfer.visual);
   seen_history_ = history.size();
 
   TransferLogic::Inputs in;

@@ -20,6 +20,8 @@ struct TaskRun {
   std::vector<PhaseTransition> transitions;
   ObjectHolder holder = ObjectHolder::kRobot;
   bool robot_gave = false, dropped = false;
+  bool free_arm_gesturing = false;  ///< at the end
+  int readiness_motions = 0;
   int regrasps = 0;
   Side arm = Side::kRight;
   HandoverPhase phase = HandoverPhase::kIdle;
@@ -40,9 +42,9 @@ struct TaskRun {
 /// Runs `task` until the robot is back in idle after a handover (or `until`); `hook` may press the
 /// operator's buttons.
 TaskRun run(const std::string& task, PersonaChoice persona, std::uint64_t seed, Seconds until,
-            const std::function<OperatorInput(Seconds, const HandoverStack&)>& hook = {}) {
+            const std::function<OperatorInput(Seconds, const HandoverStack&)>& hook = {},
+            Params params = Params{}) {
   const RobotModel& model = test::floka();
-  Params params;
   Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios" / task);
   scenario.persona = persona;
   params.behavior.initiative = behavior_initiative(scenario.initiative);
@@ -66,6 +68,8 @@ TaskRun run(const std::string& task, PersonaChoice persona, std::uint64_t seed, 
   r.regrasps = stack.behavior().regrasps();
   r.arm = stack.motion().arm();
   r.phase = stack.behavior().phase();
+  r.free_arm_gesturing = stack.gestures().second_arm().has_value();
+  r.readiness_motions = stack.gestures().readiness_sent();
   return r;
 }
 
@@ -121,6 +125,50 @@ TEST(Regrasp, TheRobotAdaptsAgainAfterAnEmptyClosing) {
   EXPECT_GE(r.regrasps, 1);
   EXPECT_TRUE(r.visited(HandoverPhase::kTransfer, HandoverPhase::kAdapt));
   EXPECT_EQ(r.holder, ObjectHolder::kRobot);
+}
+
+// The gestures in the whole handover: when the robot gives, its free arm presents below the
+// object during the reach and is back in its neutral pose at the end; when it receives, the hand
+// makes its grab in the air during the reach; the approach ends with the readiness motion.
+TEST(Gestures, GivingTheFreeArmPresentsBelowTheObjectAndReturns) {
+  bool presenting = false;
+  double closest = 1e9, first = -1;
+  std::optional<Side> free;
+  const TaskRun r = run("task02_random_take.yaml", PersonaChoice::kNaive, 2, 40.0,
+                        [&](Seconds, const HandoverStack& stack) {
+                          if (const auto s = stack.gestures().second_arm()) {
+                            free = s;
+                            const SecondArmGesture& g = stack.gestures().second_arm_gesture(*s);
+                            if (g.phase() == SecondArmPhase::kPresent) {
+                              presenting = true;
+                              if (first < 0) first = g.error();
+                              closest = std::min(closest, g.error());
+                            }
+                          }
+                          return OperatorInput{};
+                        });
+  SCOPED_TRACE(r.log());
+  ASSERT_TRUE(free.has_value()) << "the free arm's gesture ran";
+  EXPECT_EQ(*free, other(r.arm));
+  EXPECT_TRUE(presenting) << "C_low: the free hand heads below the object";
+  EXPECT_LT(closest, first - 0.05) << "and gets there";
+  EXPECT_EQ(r.holder, ObjectHolder::kHuman);
+  EXPECT_EQ(r.phase, HandoverPhase::kIdle);
+  EXPECT_FALSE(r.free_arm_gesturing) << "back in neutral at the end";
+  EXPECT_GE(r.readiness_motions, 1) << "the approach ended with the readiness motion";
+}
+
+TEST(Gestures, ReceivingTheHandGrabsInTheAirDuringTheReach) {
+  int grabs_before_transfer = 0;
+  const TaskRun r = run("task03_visual_give.yaml", PersonaChoice::kSemi, 3, 40.0,
+                        [&](Seconds, const HandoverStack& stack) {
+                          if (stack.behavior().phase() != HandoverPhase::kTransfer)
+                            grabs_before_transfer = std::max(grabs_before_transfer, stack.gestures().grabbing().grabs_done());
+                          return OperatorInput{};
+                        });
+  SCOPED_TRACE(r.log());
+  EXPECT_GE(grabs_before_transfer, 1);
+  EXPECT_EQ(r.holder, ObjectHolder::kRobot) << "and still took the object";
 }
 
 // The operator stops the robot while it holds the object out to the person: the arm holds, the

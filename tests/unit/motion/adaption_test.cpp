@@ -5,6 +5,7 @@
 #include "hs/common/rng.hpp"
 #include "hs/model/kdl_reference.hpp"
 #include "hs/motion/adaption.hpp"
+#include "hs/motion/arm_validity.hpp"
 
 #include <gtest/gtest.h>
 #include <kdl/chainiksolvervel_wdls.hpp>
@@ -174,6 +175,46 @@ TEST(Adaption, StepsTowardsTheGoalWithinTheSpeedClampAndTheLimits) {
   EXPECT_LT((s2.target - q).cwiseAbs().maxCoeff(), 0.5 * dq.cwiseAbs().maxCoeff());
 }
 
+TEST(Adaption, ThePositionComesFirstAndTheOrientationOnlyInWhatItLeavesFree) {
+  // strict priority: the orientation goal (and the posture) act in the position's null space, so
+  // the hand's step towards the goal is the same with or without them; with a weighted compromise
+  // of the two goals (eq 7.5 on the stacked error) the orientation pulls the hand off its line
+  const RobotModel& model = test::floka();
+  const auto& chain = right_arm();
+  SelfCollisionChecker checker(model, params().model.collision);
+  const VecX q = arm_q({34, 6, 20, 50, 90, 0, 0});  // high_front's last point
+  Iso3 end = chain.fk(q);
+  const Vec3 goal = end.translation() + Vec3(0.006, 0.008, -0.004);  // near: the clamp leaves room
+  end.linear() = end.linear() * Eigen::AngleAxisd(0.6, Vec3(0, 1, 1).normalized()).toRotationMatrix();  // an orientation to turn to
+  VecX robot = model.zero_state();
+  chain.insert(q, robot);
+  AdaptionParams with, without;
+  with.rotation_priority = 0.3;
+  without.rotation_priority = 0.0;
+  without.posture_gain = 0.0;
+  with.joint_speed_limit = without.joint_speed_limit = 1.0;
+  Adaption a(chain, "right_arm", checker), b(chain, "right_arm", checker);
+  a.start(goal, q, end);
+  b.start(goal, q, end);
+  const auto sa = a.step(robot, with), sb = b.step(robot, without);
+  ASSERT_TRUE(sa.command && sb.command);
+  Iso3 tip;
+  Mat6X j(6, chain.dof());
+  chain.fk_jacobian(q, tip, j);
+  const Vec3 hand_a = j.topRows<3>() * (sa.target - q), hand_b = j.topRows<3>() * (sb.target - q);
+  EXPECT_GT(hand_b.norm(), 1e-4) << "the hand moves";
+  EXPECT_LT((hand_a - hand_b).norm(), 1e-9 + 1e-6 * hand_b.norm()) << "the same hand step";
+  EXPECT_GT((sa.target - sb.target).norm(), 1e-5) << "the orientation did act, in the null space";
+  // the weighted compromise from the same state does move the hand differently
+  Vec6 e;
+  e.head<3>() = goal - tip.translation();
+  e.tail<3>() = orientation_error(tip.linear(), end.linear());
+  const double share = with.goal_damping / with.rate / with.command_duration;
+  const VecX weighted = dls_step(j, share * e, with.damping, with.rotation_priority);
+  const VecX position = dls_step(j, share * e, with.damping, 0.0);
+  EXPECT_GT((j.topRows<3>() * weighted - j.topRows<3>() * position).norm(), 1e-3 * (j.topRows<3>() * position).norm());
+}
+
 TEST(Adaption, ACommandInCollisionIsWithheldWithItsReason) {
   const RobotModel& model = test::floka();
   const auto& chain = right_arm();
@@ -206,6 +247,36 @@ TEST(Adaption, ACommandInCollisionIsWithheldWithItsReason) {
     EXPECT_FALSE(checker.in_collision(sent));
   }
   EXPECT_TRUE(withheld) << "a goal inside the torso must end in a withheld command";
+}
+
+// The velocity damper (keep_clear): near the body a step towards it is bent so that the gap
+// shrinks no faster than share * (gap - clearance) — to first order — while a step away from it,
+// or any step far from the body, passes unchanged.
+TEST(Damper, BendsOnlyTheStepsThatCloseTheGapTooFast) {
+  const RobotModel& model = test::floka();
+  const auto& chain = right_arm();
+  const CollisionParams cp = params().model.collision;
+  const SelfCollisionChecker clearance(model, arm_pairs_only(model, moved_by(model, chain), cp));
+  VecX robot = model.zero_state();
+  const VecX q = arm_q({30, 5, -40, 90, 0, 0, 0});  // the hand in front of the chest
+  const double share = 0.05, gap_clearance = 0.01, influence = 0.5;
+  const GapConstraint c = gap_constraint(chain, clearance, robot, q, share, gap_clearance, influence);
+  ASSERT_TRUE(c.active) << "within the influence distance";
+  ASSERT_GT(c.gap, gap_clearance);
+  const VecX towards = -0.02 * c.gradient.normalized();  // straight at the body
+  double gap = 0;
+  const VecX bent = keep_clear(chain, clearance, robot, q, towards, share, gap_clearance, influence, &gap);
+  EXPECT_DOUBLE_EQ(gap, c.gap);
+  EXPECT_NEAR(c.gradient.dot(bent), c.floor, 1e-12) << "exactly at the damper's bound";
+  EXPECT_GT(c.gradient.dot(bent), c.gradient.dot(towards));
+  // to first order the new gap: measured
+  VecX moved = robot;
+  chain.insert(q + bent, moved);
+  EXPECT_GT(clearance.min_distance(moved), c.gap + c.floor - 2e-3);
+  const VecX away = -towards;
+  EXPECT_LT((keep_clear(chain, clearance, robot, q, away, share, gap_clearance, influence) - away).norm(), 1e-15);
+  // beyond the influence distance nothing is bent
+  EXPECT_LT((keep_clear(chain, clearance, robot, q, towards, share, gap_clearance, 0.5 * c.gap) - towards).norm(), 1e-15);
 }
 
 }  // namespace

@@ -30,7 +30,9 @@ TEST(BaseTrajectories, TheShippedOnesLoadAndCoverTheFront) {
   int right = 0, left = 0;
   for (const auto& bt : db.all()) {
     (bt.arm == Side::kRight ? right : left) += 1;
-    EXPECT_NEAR(bt.duration(), 1.5, 1e-9) << bt.name;
+    // the thesis's 1.5 s, longer only where the shoulder's 30 deg/s needs it
+    EXPECT_GE(bt.duration(), 1.5 - 1e-9) << bt.name;
+    EXPECT_LE(bt.duration(), 2.0) << bt.name;
     EXPECT_GT(bt.p_final().x(), 0.3) << bt.name << ": in front of the robot";
     EXPECT_TRUE(db.chain(bt.arm).within_limits(bt.points.back().q)) << bt.name;
     // gesture-like: the shoulder (j0) leads, the wrist (j4) comes last: at every waypoint before

@@ -128,6 +128,8 @@ TEST(ForceTrigger, NoTriggerFromRobotInducedForcesDuringAFastBt) {
   }
 }
 
+const Vec3 kTorso(0.44, 0.0, 1.04);  // the robot's torso for the approach frame
+
 TEST(VisualTrigger, TriggersAfterTheRunAndIgnoresStaleAndRepeatedUpdates) {
   VisualTriggerParams p;
   p.consecutive = 5;
@@ -141,7 +143,7 @@ TEST(VisualTrigger, TriggersAfterTheRunAndIgnoresStaleAndRepeatedUpdates) {
   // one tracker update 33 ms after the last, captured 20 ms (or `age`) before it arrives
   const auto tick = [&](VisualTrigger& trig, const Vec3& hand, double age = 0.02) {
     now += 0.033;
-    return trig.update(now, now - age, hand, hf, p);
+    return trig.update(now, now - age, hand, hf, kTorso, p);
   };
   for (int k = 0; k < 4; ++k) EXPECT_FALSE(tick(v, near));
   EXPECT_EQ(v.run(), 4);
@@ -152,10 +154,10 @@ TEST(VisualTrigger, TriggersAfterTheRunAndIgnoresStaleAndRepeatedUpdates) {
   // the same capture seen again is not a new update
   now += 0.033;
   const Seconds capture = now - 0.02;
-  EXPECT_TRUE(v.update(now, capture, near, hf, p)) << "the fifth near update in a row";
+  EXPECT_TRUE(v.update(now, capture, near, hf, kTorso, p)) << "the fifth near update in a row";
   EXPECT_DOUBLE_EQ(*v.triggered_at(), now);
   EXPECT_EQ(v.run(), 5);
-  v.update(now + 0.033, capture, near, hf, p);
+  v.update(now + 0.033, capture, near, hf, kTorso, p);
   EXPECT_EQ(v.run(), 5) << "a repeated capture is not counted";
   // a far update breaks a run
   VisualTrigger w;
@@ -165,21 +167,30 @@ TEST(VisualTrigger, TriggersAfterTheRunAndIgnoresStaleAndRepeatedUpdates) {
   EXPECT_FALSE(w.triggered_at());
 }
 
-TEST(VisualTrigger, TheOffsetIsInTheHandoverFrame) {
+TEST(VisualTrigger, TheOffsetIsInTheApproachFrame) {
+  // x towards the robot's torso (horizontally), z up: the same shift whatever the wrist does
   VisualTriggerParams p;
   p.consecutive = 1;
-  p.hand_offset = Vec3(0.0, 0.0, -0.06);  // the hand centre sits 6 cm along +z of the frame
-  Iso3 hf = Iso3::Identity();
-  hf.linear() = Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()).toRotationMatrix();  // frame z = world -y
-  hf.translation() = Vec3(0.5, -0.2, 1.0);
-  const Vec3 hand = hf.translation() + hf.linear() * Vec3(0, 0, 0.06);
-  VisualTrigger v;
-  EXPECT_TRUE(v.update(1.0, 0.99, hand, hf, p));
-  EXPECT_NEAR(*v.distance(), 0.0, 1e-12);
+  p.hand_offset = Vec3(0.04, 0.01, -0.06);
+  const Vec3 torso(0.44, 0.0, 1.04);
+  const Vec3 hand(1.0, 0.3, 1.0);  // in front of the robot and to its left
+  const Vec3 x = Vec3(torso.x() - hand.x(), torso.y() - hand.y(), 0.0).normalized();
+  const Vec3 expected = 0.04 * x + 0.01 * Vec3::UnitZ().cross(x) - 0.06 * Vec3::UnitZ();
+  EXPECT_LT((object_from_hand(p, hand, torso) - expected).norm(), 1e-12);
+  EXPECT_NEAR(object_from_hand(p, hand, torso).z(), -0.06, 1e-12) << "down is down";
+  for (const double turn : {0.0, 1.0, 2.5}) {
+    Iso3 hf = Iso3::Identity();
+    hf.linear() = Eigen::AngleAxisd(turn, Vec3(1, 1, 0).normalized()).toRotationMatrix();
+    hf.translation() = hand + expected;
+    VisualTrigger v;
+    EXPECT_TRUE(v.update(1.0, 0.99, hand, hf, torso, p)) << turn;
+    EXPECT_NEAR(*v.distance(), 0.0, 1e-12) << "the robot's wrist does not turn the offset";
+  }
   VisualTrigger w;
-  const Vec3 wrong_side = hf.translation() - hf.linear() * Vec3(0, 0, 0.06);
-  EXPECT_FALSE(w.update(1.0, 0.99, wrong_side, hf, p));
-  EXPECT_NEAR(*w.distance(), 0.12, 1e-12);
+  Iso3 beside = Iso3::Identity();
+  beside.translation() = hand - expected;  // the hand's far side
+  EXPECT_FALSE(w.update(1.0, 0.99, hand, beside, torso, p));
+  EXPECT_NEAR(*w.distance(), 2 * expected.norm(), 1e-12);
 }
 
 TEST(TransferLogic, TheGiverOpensOnTheFirstTriggerWithItsCause) {

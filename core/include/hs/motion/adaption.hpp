@@ -32,6 +32,7 @@
 #include "hs/model/collision.hpp"
 #include "hs/params/motion.hpp"
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -58,8 +59,11 @@ VecX adaption_speed_limit(const KinematicChain& chain, const AdaptionParams& p);
 class Adaption {
  public:
   /// `chain`: the arm (torso_upper -> handover frame); `controller`: its JTC. The checker is used
-  /// for every command; attach the object to it while carrying.
-  Adaption(const KinematicChain& chain, std::string controller, const SelfCollisionChecker& checker);
+  /// for every command; attach the object to it while carrying. `clearance`, when given, holds
+  /// only the pairs between this arm and the rest (arm_pairs_only()): every step keeps the arm
+  /// clear of the body by the velocity damper (keep_clear(), AdaptionParams::clearance).
+  Adaption(const KinematicChain& chain, std::string controller, const SelfCollisionChecker& checker,
+           const SelfCollisionChecker* clearance = nullptr);
 
   /// Starts adapting towards `goal` (arm root frame) from the reference `q_start` (chain
   /// variables: the BT's final waypoint); `bt_end` is the handover frame there.
@@ -76,6 +80,7 @@ class Adaption {
     bool converged = false;                  ///< position_error <= converge_distance
     std::string collision;                   ///< "a - b" when the target collides (command withheld)
     int locked_joint = -1;                   ///< the joint held this cycle to keep clear of a collision
+    double gap = std::numeric_limits<double>::infinity();  ///< to the body, below the damper's influence [m]
   };
   /// One cycle of 1 / p.rate at the robot's current joints `robot_q` (all of its variables).
   Step step(const VecX& robot_q, const AdaptionParams& p);
@@ -85,6 +90,7 @@ class Adaption {
   const KinematicChain& chain_;
   std::string controller_;
   const SelfCollisionChecker& checker_;
+  const SelfCollisionChecker* clearance_;
   Vec3 goal_ = Vec3::Zero();
   Iso3 bt_end_ = Iso3::Identity();
   VecX q_ref_;

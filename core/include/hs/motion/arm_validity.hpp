@@ -7,8 +7,43 @@
 
 #include "hs/model/chain.hpp"
 #include "hs/model/collision.hpp"
+#include "hs/model/robot_model.hpp"
+
+#include <limits>
+#include <vector>
 
 namespace hs {
+
+/// The links that move with the chain's joints (their parent joint path holds one).
+std::vector<bool> moved_by(const RobotModel& model, const KinematicChain& chain);
+/// The collision model `p` with only the pairs between the links in `moved` and the rest, so the
+/// closest pair is always one the arm's motion changes (the arm's own pairs, e.g. finger to
+/// finger, are left to the full check). For keep_clear().
+CollisionParams arm_pairs_only(const RobotModel& model, const std::vector<bool>& moved, CollisionParams p);
+
+/// The velocity damper's constraint at the chain joints `q` (Faverjon & Tournassoud): the gap to the
+/// nearest part of the robot (or the attached object), its joint gradient (forward differences)
+/// and the least change of the gap a step must make, -share * (gap - clearance) — a gap that may
+/// shrink that much, or must grow below `clearance`. Active only below `influence`.
+struct GapConstraint {
+  double gap = std::numeric_limits<double>::infinity();
+  VecX gradient;     ///< d gap / d q, per chain joint
+  double floor = 0;  ///< a step dq must keep gradient . dq >= floor
+  bool active = false;
+  bool allows(const VecX& dq) const { return !active || gradient.dot(dq) >= floor; }
+};
+GapConstraint gap_constraint(const KinematicChain& chain, const SelfCollisionChecker& checker, const VecX& robot_q,
+                             const VecX& q, double share, double clearance, double influence,
+                             LinkPair* closest = nullptr);
+
+/// Velocity damper (Faverjon & Tournassoud): the smallest change of the joint step `dq` from the
+/// chain joints `q` (the rest of the robot at `robot_q`) after which the gap to the nearest part of
+/// the robot (or the attached object) shrinks by at most `share` * (gap - clearance) — and grows
+/// by that much below `clearance`. Only below `influence`; the gap's joint gradient by forward
+/// differences. `gap`, `closest`: the gap at q and its link pair (+inf above influence).
+VecX keep_clear(const KinematicChain& chain, const SelfCollisionChecker& checker, const VecX& robot_q, const VecX& q,
+                const VecX& dq, double share, double clearance, double influence, double* gap = nullptr,
+                LinkPair* closest = nullptr);
 
 class ArmValidity {
  public:

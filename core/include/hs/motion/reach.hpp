@@ -24,7 +24,9 @@ inline std::string_view to_string(ReachStatus s) { return kReachStatusNames[stat
 
 class Reach {
  public:
-  Reach(const BtDatabase& database, Side arm, const SelfCollisionChecker& checker);
+  /// `clearance`: optional, the arm's pairs only, for the adaption's velocity damper (Adaption).
+  Reach(const BtDatabase& database, Side arm, const SelfCollisionChecker& checker,
+        const SelfCollisionChecker* clearance = nullptr);
 
   /// Validates the goal, selects the BT and checks its joint path (from the current joints, every
   /// `motion.bt.check_step` rad) for self-collision. Returns the BT command, or nothing with status kRejected

@@ -41,7 +41,7 @@ struct AdaptionParams {
   double rate = 100.0;              // [Hz] adaption cycles (one JTC command each)
   double damping = 0.1;             // [1] lambda of eq 7.5 (on the weighted task, metres and radians)
   double goal_damping = 0.8;        // [1] share of the remaining goal error commanded per cycle
-  double rotation_priority = 0.3;   // [1] weight of the orientation task against the position task
+  double rotation_priority = 0.3;   // [1] gain of the orientation task, solved where the position leaves room
   double posture_gain = 1.0;        // [1/s] null-space pull towards the BT's final joints (keeps the elbow off the torso)
   double command_duration = 0.25;   // [s] time_from_start of each command (> one cycle)
   double velocity_scale = 1.0;      // [1] runtime scale of the whole motion's speed
@@ -51,6 +51,9 @@ struct AdaptionParams {
   double timeout = 6.0;              // [s] from the start of the reach
   double blend_before_end = 0.2;     // [s] the AT replaces the BT this long before the BT ends
   double resume_delay = 0.3;         // [s] in the stack: a collision-stopped adaption is taken up again after this
+  double clearance = 0.01;           // [m] the arm keeps this far from the rest of the robot (velocity damper)
+  double influence = 0.05;           // [m] below this gap the approach to the body is slowed
+  double clearance_gain = 5.0;       // [1/s] the gap may shrink at gain * (gap - clearance)
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -60,7 +63,7 @@ struct AdaptionParams {
     v(s.goal_damping, {.name = "goal_damping", .unit = "1", .min = 0.01, .max = 1, .live = true,
                        .doc = "share of the remaining goal error commanded per cycle"});
     v(s.rotation_priority, {.name = "rotation_priority", .unit = "1", .min = 0, .max = 1, .live = true,
-                            .doc = "weight of the orientation goal against the position goal"});
+                            .doc = "gain of the orientation goal, solved in the position goal's null space (0: position only)"});
     v(s.posture_gain, {.name = "posture_gain", .unit = "1/s", .min = 0, .max = 20, .live = true,
                        .doc = "null-space pull of the adaption towards the base trajectory's final joints"});
     v(s.command_duration, {.name = "command_duration", .unit = "s", .min = 0.02, .max = 2, .live = true,
@@ -77,6 +80,12 @@ struct AdaptionParams {
                   .doc = "a reach that has not converged after this long stops"});
     v(s.resume_delay, {.name = "resume_delay", .unit = "s", .min = 0, .max = 10, .live = true,
                        .doc = "the stack takes a collision-stopped adaption up again after this (timeouts at once)"});
+    v(s.clearance, {.name = "clearance", .unit = "m", .min = 0, .max = 0.2, .live = true,
+                    .doc = "the adapting arm keeps this far from the rest of the robot"});
+    v(s.influence, {.name = "influence", .unit = "m", .min = 0, .max = 0.5, .live = true,
+                    .doc = "below this gap to the body the adaption's approach is slowed (velocity damper)"});
+    v(s.clearance_gain, {.name = "clearance_gain", .unit = "1/s", .min = 0, .max = 100, .live = true,
+                         .doc = "the gap to the body may shrink at gain * (gap - clearance)"});
     v(s.blend_before_end, {.name = "blend_before_end", .unit = "s", .min = 0, .max = 1, .live = true,
                            .doc = "the adaption takes over this long before the base trajectory ends"});
   }

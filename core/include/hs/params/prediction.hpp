@@ -39,6 +39,12 @@ struct OtpParams {
   double onset_search = 0.25;      // [s] the start is fitted within this much around its first estimate
   double onset_moving_rise = 0.10; // [m] the travel needed when the hand was never seen at rest
   double onset_min_rise = 0.04;    // [m] and the hand moved at least this far towards the robot
+  // a hand held out already (reached out while walking, before the tracking began): no motion to
+  // detect, so a hand this far out from the person's body and still this long counts as the onset,
+  // its position as the OTP (the stack's prediction stage)
+  double presented_extent = 0.3;   // [m] horizontal distance of the tracked hand from the person track
+  double presented_still = 0.04;   // [m] the hand stays within this of where it came to rest
+  double presented_time = 0.6;     // [s] that long
   // integrated OTP (eqs 8.9, 8.10)
   double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
   double lock_distance = 0.06;     // [m] once the integrated OTP is this close to the hand, it locks to the hand
@@ -83,6 +89,12 @@ struct OtpParams {
     v(s.onset_samples, {.name = "onset_samples", .min = 1, .max = 30, .live = true, .doc = "samples above onset_speed in a row"});
     v(s.onset_min_rise, {.name = "onset_min_rise", .unit = "m", .min = 0, .max = 0.5, .live = true,
                          .doc = "minimum hand travel towards the robot for an onset"});
+    v(s.presented_extent, {.name = "presented_extent", .unit = "m", .min = 0.05, .max = 2, .live = true,
+                           .doc = "a tracked hand this far out from the person's body, held still, counts as the onset"});
+    v(s.presented_still, {.name = "presented_still", .unit = "m", .min = 0.005, .max = 0.3, .live = true,
+                          .doc = "a presented hand stays within this of where it came to rest"});
+    v(s.presented_time, {.name = "presented_time", .unit = "s", .min = 0.05, .max = 10, .live = true,
+                         .doc = "a hand held out and still this long counts as the onset"});
     v(s.onset_moving_rise, {.name = "onset_moving_rise", .unit = "m", .min = 0, .max = 1, .live = true,
                             .doc = "hand travel needed for an onset when the hand was never seen at rest"});
     v(s.usable_after, {.name = "usable_after", .unit = "s", .min = 0, .max = 3, .live = true,

@@ -53,15 +53,16 @@ struct ForceTriggerParams {
   }
 };
 
-/// The visual trigger: the tracked hand, shifted by an offset in the robot's handover frame (the
-/// person's hand comes from the hand's opening side), near the handover frame for long enough.
+/// The visual trigger: the tracked hand, shifted by an offset to where the object is (the person
+/// holds it, or will grip it, below the palm and on the robot's side of it), near the handover
+/// frame for long enough.
 struct VisualTriggerParams {
-  // [m] added to the tracked hand, in the right handover frame: where the object is relative to the
-  // hand (simulator, eval-transfer: the right arm gives, median of the hand at the person's grip)
-  Vec3 hand_offset{-0.04, 0.015, -0.09};
-  // [m] the same for the left hand (the left arm receives: median of object - hand while the robot's
-  // hand is within 0.1 m; not the mirror image of the right one, the person's grip sets it)
-  Vec3 hand_offset_left{0.01, 0.005, -0.045};
+  // [m] added to the tracked hand, in the approach frame (x: horizontally from the hand towards the
+  // robot's torso, z: up): where the object is relative to the hand. A person's grip, not the
+  // robot's wrist, sets it, so it holds for either arm and any wrist orientation (eval-transfer
+  // measures it: median of object - hand while the robot's hand is within 0.1 m of the object,
+  // (0.007, -0.012, -0.065) m over 13,375 ticks of the person holding it out)
+  Vec3 hand_offset{0.01, 0.0, -0.065};
   double distance = 0.04;           // [m] nearness threshold
   int consecutive = 20;             // tracker updates in a row within the distance
   double max_age = 0.5;             // [s] older tracker data is ignored
@@ -69,9 +70,7 @@ struct VisualTriggerParams {
   template <class S, class V>
   static void fields(S& s, V& v) {
     v(s.hand_offset, {.name = "hand_offset", .unit = "m", .min = -0.3, .max = 0.3, .live = true,
-                      .doc = "shift of the tracked hand in the right handover frame (to where the object is)"});
-    v(s.hand_offset_left, {.name = "hand_offset_left", .unit = "m", .min = -0.3, .max = 0.3, .live = true,
-                           .doc = "shift of the tracked hand in the left handover frame"});
+                      .doc = "object relative to the tracked hand (x towards the robot, z up)"});
     v(s.distance, {.name = "distance", .unit = "m", .min = 0.005, .max = 0.3, .live = true,
                    .doc = "hand to handover frame distance that counts as near"});
     v(s.consecutive, {.name = "consecutive", .min = 1, .max = 200, .live = true,

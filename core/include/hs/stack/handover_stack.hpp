@@ -9,6 +9,7 @@
 #include "hs/behavior/behavior.hpp"
 #include "hs/common/scene.hpp"
 #include "hs/stack/gaze_stage.hpp"
+#include "hs/stack/gesture_stage.hpp"
 #include "hs/stack/motion_stage.hpp"
 #include "hs/stack/perception_stage.hpp"
 #include "hs/stack/prediction_stage.hpp"
@@ -43,6 +44,7 @@ class HandoverStack {
   const MotionStage& motion() const { return motion_; }
   const TransferStage& transfer() const { return transfer_; }
   const GazeStage& gaze() const { return gaze_; }
+  const GestureStage& gestures() const { return gestures_; }
   const HandoverBehavior& behavior() const { return behavior_; }
   const BehaviorDecision& decision() const { return decision_; }
 
@@ -58,6 +60,7 @@ class HandoverStack {
   MotionStage motion_;
   TransferStage transfer_;
   GazeStage gaze_;
+  GestureStage gestures_;
   HandoverBehavior behavior_;
   BehaviorDecision decision_;
   std::optional<FaceDetection> face_;

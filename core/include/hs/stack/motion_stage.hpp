@@ -16,6 +16,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 namespace hs {
 
@@ -46,6 +47,8 @@ class MotionStage {
   const Reach& reach() const { return *reach_[static_cast<int>(arm_)]; }
   /// The arm of the current (or last) handover; chosen when its reach starts.
   Side arm() const { return arm_; }
+  /// The base trajectories and each arm's ready pose.
+  const BtDatabase& database() const { return db_; }
   /// Whether this handover's reach has started (its arm is chosen).
   bool reach_started() const { return reached_for_handover_; }
   /// The reach cannot go on: its BT was refused (it would collide). An adaption that stops at a
@@ -60,11 +63,13 @@ class MotionStage {
   Params params_;
   BtDatabase db_;
   SelfCollisionChecker checker_;
+  /// Per Side: only that arm's pairs with the rest of the robot (the adaption keeps clear by them).
+  std::vector<SelfCollisionChecker> clearance_;
   /// The arm for a goal (in torso_upper) in this handover.
   Side choose_arm(const Vec3& goal_in_root) const;
   Reach& active() { return *reach_[static_cast<int>(arm_)]; }
   /// The reach goal in torso_upper for an OTP (world): where the object will be when the hands meet.
-  Vec3 goal_in_root(const Vec3& otp, const VecX& robot_q) const;
+  Vec3 goal_in_root(const Vec3& otp) const;
 
   std::unique_ptr<Reach> reach_[2];  ///< per Side
   std::unique_ptr<RetreatPlanner> retreat_planner_[2];
@@ -73,7 +78,6 @@ class MotionStage {
   std::optional<Side> carrying_;
   bool retreated_ = false;  ///< this handover's retreat was planned
   int torso_link_ = -1;
-  int handover_link_[2] = {-1, -1};  ///< per Side
   Iso3 root_in_world_ = Iso3::Identity();  ///< torso_upper when the reach started
   bool reached_for_handover_ = false;  ///< a reach was started in this handover
   std::optional<Seconds> stopped_at_;  ///< when the adaption stopped (collision) before it resumes

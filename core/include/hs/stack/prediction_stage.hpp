@@ -28,6 +28,9 @@ class PredictionStage {
   const OtpPrediction& latest() const { return latest_; }
   /// True from the handover's initiation (the static OTP is fixed) until the next reset.
   bool initiated() const { return initiated_; }
+  /// The hand is held out and still (OtpParams::presented_*) while no reach was detected: the
+  /// onset for the behaviour; latest() then has the hand as its OTP.
+  bool presented() const { return presented_; }
   /// Every prediction since the handover was initiated, in capture order.
   const std::vector<OtpPrediction>& history() const { return history_; }
   const ReceiverFrame& receiver() const { return receiver_; }
@@ -44,6 +47,9 @@ class PredictionStage {
   std::optional<Seconds> started_;  ///< the tracker start this handover belongs to
   Seconds fed_ = -1;                ///< newest capture stamp given to the predictor
   bool initiated_ = false;
+  bool presented_ = false;
+  std::optional<Seconds> still_since_;  ///< the tracked hand rests near still_at_ since
+  Vec3 still_at_ = Vec3::Zero();
   OtpPrediction latest_;
   std::vector<OtpPrediction> history_;
   std::deque<Vec3> dynamic_history_;

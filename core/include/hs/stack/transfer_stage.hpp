@@ -49,6 +49,7 @@ class TransferStage {
   };
   const Arm& current() const { return arms_[static_cast<int>(arm_)]; }
 
+  int torso_link_ = -1;
   std::vector<Arm> arms_;  ///< per Side
   Side arm_ = Side::kRight;
   Seconds started_ = 0;  ///< the monitoring's start

@@ -1,6 +1,6 @@
 // The visual trigger of the transfer (HANDOVER.md §8, thesis 9.2.4): the tracked hand, shifted by
-// an offset in the robot's handover frame (the person's hand closes in from the opening side of the
-// robot's hand, so its centre never reaches the frame itself), is near the handover frame — closer
+// an offset to where the object is (below the palm, on the robot's side: the hand's centre never
+// reaches the robot's handover frame itself), is near the handover frame — closer
 // than `distance` — for `consecutive` tracker updates in a row. A tracker update older than
 // `max_age` when it arrives is ignored (neither counted nor breaking the run); so is the same
 // update seen twice. The robot's own hand never reaches it: the tracker works on the self-filtered
@@ -15,16 +15,17 @@
 
 namespace hs {
 
-/// The hand offset of the `arm`'s handover frame (hand_offset, hand_offset_left). The reach aims
+/// p.hand_offset in the world: where the object is relative to a person's `hand`, in the approach
+/// frame (x: horizontally from the hand towards `robot_torso`, z: up, y = z × x). The reach aims
 /// the handover frame at the tracked hand plus this offset, too: where the object is when the
 /// hands meet.
-Vec3 hand_offset(const VisualTriggerParams& p, Side arm);
+Vec3 object_from_hand(const VisualTriggerParams& p, const Vec3& hand, const Vec3& robot_torso);
 
 class VisualTrigger {
  public:
-  /// One tracker output: the hand (world) captured at `capture`, seen at `now`, and the robot's
-  /// handover frame (world) now. True once triggered (the time in triggered_at()).
-  bool update(Seconds now, Seconds capture, const Vec3& hand, const Iso3& handover_frame,
+  /// One tracker output: the hand (world) captured at `capture`, seen at `now`, the robot's
+  /// handover frame and torso (world) now. True once triggered (the time in triggered_at()).
+  bool update(Seconds now, Seconds capture, const Vec3& hand, const Iso3& handover_frame, const Vec3& robot_torso,
               const VisualTriggerParams& p);
   /// Starts afresh (a new handover).
   void rearm();
