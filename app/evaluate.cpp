@@ -16,10 +16,6 @@ bool falls(ObjectHolder h) {
   return h == ObjectHolder::kFalling || h == ObjectHolder::kFloor;
 }
 
-bool in_handover(HandoverPhase p) {
-  return p == HandoverPhase::kBaseReach || p == HandoverPhase::kAdapt || p == HandoverPhase::kTransfer;
-}
-
 /// "adapt -> retreat: reach_failed (collision stop)": one transition, short enough to group by.
 std::string describe(const PhaseTransition& tr) {
   std::string s = std::string(to_string(tr.from)) + " -> " + std::string(to_string(tr.to)) + ": " +

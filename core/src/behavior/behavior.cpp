@@ -93,8 +93,7 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
   // entry actions and what holds in the phase
   BehaviorDecision d;
   d.phase = phase_;
-  const bool handover = phase_ == HandoverPhase::kBaseReach || phase_ == HandoverPhase::kAdapt ||
-                        phase_ == HandoverPhase::kTransfer;
+  const bool handover = in_handover(phase_);
   if (entered_ && phase_ == HandoverPhase::kBaseReach) {
     const TransitionCause cause = transitions_.back().cause;
     if (transitions_.back().from != HandoverPhase::kTransfer) {  // a new handover

@@ -6,26 +6,17 @@
 
 namespace hs {
 
-namespace {
-bool in_handover(HandoverPhase p) {
-  return p == HandoverPhase::kBaseReach || p == HandoverPhase::kAdapt || p == HandoverPhase::kTransfer;
-}
-}  // namespace
-
-GestureStage::GestureStage(const RobotModel& model, const Params& params, const VecX& ready_right,
-                           const VecX& ready_left)
+GestureStage::GestureStage(const RobotModel& model, const Params& params, const BtDatabase& database)
     : model_(model),
       params_(params),
+      database_(database),
       checker_(model, params.model.collision),
       torso_link_(model.require_link(params.model.frames.torso_upper)) {
-  for (Side side : {Side::kRight, Side::kLeft}) {
-    arms_.push_back(model.chain(params.model.frames.torso_upper,
-                                side == Side::kRight ? params.model.frames.handover_right : params.model.frames.handover_left));
-    hand_var_[static_cast<int>(side)] = hand_variable(model, params.model.frames, side).value_or(-1);
-  }
   second_arm_.reserve(2);  // each refers to checker_: never moved after this
-  second_arm_.emplace_back(model, params, Side::kRight, ready_right, checker_);
-  second_arm_.emplace_back(model, params, Side::kLeft, ready_left, checker_);
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    hand_var_[static_cast<int>(side)] = hand_variable(model, params.model.frames, side).value_or(-1);
+    second_arm_.emplace_back(model, params, side, database.ready(side), checker_);
+  }
 }
 
 Commands GestureStage::step(Seconds now, const VecX& robot_q, const GestureContext& c) {
@@ -37,7 +28,7 @@ Commands GestureStage::step(Seconds now, const VecX& robot_q, const GestureConte
   if (c.readiness) {
     const Side side = c.readiness_arm;
     const ReadinessMotion m =
-        readiness_motion(arms_[static_cast<std::size_t>(side)], arm_controller(side), robot_q, checker_, p.readiness);
+        readiness_motion(database_.chain(side), arm_controller(side), robot_q, checker_, p.readiness);
     readiness_note_ = m.reason;
     if (m.trajectory) {
       out.trajectories.push_back(*m.trajectory);

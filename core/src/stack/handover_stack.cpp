@@ -20,7 +20,7 @@ HandoverStack::HandoverStack(const RobotModel& model, const Params& params, cons
       motion_(model, params, bt_directory),
       transfer_(model, params),
       gaze_(model, params),
-      gestures_(model, params, motion_.database().ready(Side::kRight), motion_.database().ready(Side::kLeft)),
+      gestures_(model, params, motion_.database()),
       behavior_(params.behavior),
       hand_left_link_(model.require_link(params.model.frames.handover_left)),
       hand_right_link_(model.require_link(params.model.frames.handover_right)) {

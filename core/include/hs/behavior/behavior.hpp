@@ -32,6 +32,10 @@ inline constexpr std::string_view kHandoverPhaseNames[] = {"idle",     "approach
                                                            "transfer", "retreat",  "held",       "stopped"};
 inline constexpr int kHandoverPhaseCount = 8;
 inline std::string_view to_string(HandoverPhase p) { return kHandoverPhaseNames[static_cast<int>(p)]; }
+/// The phases of one handover proper: Base Reach, Adapt, Transfer.
+inline bool in_handover(HandoverPhase p) {
+  return p == HandoverPhase::kBaseReach || p == HandoverPhase::kAdapt || p == HandoverPhase::kTransfer;
+}
 
 /// Why a transition happened.
 enum class TransitionCause {

@@ -16,6 +16,7 @@
 #include "hs/common/commands.hpp"
 #include "hs/gesture/gestures.hpp"
 #include "hs/model/collision.hpp"
+#include "hs/motion/base_trajectory.hpp"
 #include "hs/params/params.hpp"
 
 #include <optional>
@@ -38,8 +39,8 @@ struct GestureContext {
 
 class GestureStage {
  public:
-  /// `ready`: each arm's ready pose (chain variables, Side-indexed), the free arm's neutral pose.
-  GestureStage(const RobotModel& model, const Params& params, const VecX& ready_right, const VecX& ready_left);
+  /// `database`: the arms' chains and ready poses (a ready pose is the free arm's neutral pose).
+  GestureStage(const RobotModel& model, const Params& params, const BtDatabase& database);
 
   Commands step(Seconds now, const VecX& robot_q, const GestureContext& c);
   void set_params(const Params& params) { params_ = params; }
@@ -55,8 +56,8 @@ class GestureStage {
  private:
   const RobotModel& model_;
   Params params_;
+  const BtDatabase& database_;
   SelfCollisionChecker checker_;
-  std::vector<KinematicChain> arms_;             ///< Side-indexed: torso_upper -> handover frame
   std::vector<SecondArmGesture> second_arm_;     ///< Side-indexed: that arm as the free one
   int torso_link_ = -1;
   int hand_var_[2] = {-1, -1};
