@@ -250,6 +250,14 @@ transfer:
     distance: 0.04  # hand to handover frame distance that counts as near [m] range 0.005..0.3 (live)
     consecutive: 20  # tracker updates in a row that must be near range 1..200 (live)
     max_age: 0.5  # tracker data older than this is ignored [s] range 0.01..5 (live)
+  load:
+    enabled: true  # watch the carried load while giving (live)
+    hand_mass: 0.55  # calibrated mass below the wrist F/T sensor (without the object) [kg] range 0..5 (live)
+    threshold: 1  # lasting wrist force change (weight taken, pull) that triggers the release [N] range 0.05..20 (live)
+    hold_time: 0.2  # the change must last this long [s] range 0..5 (live)
+    reference_time: 0.3  # quiet samples after arming that estimate the sensor offset [s] range 0.01..5 (live)
+    time_constant: 0.05  # low-pass of the force change and the wrist acceleration [s] range 0.001..1 (live)
+    max_acceleration: 0.6  # the change does not count while the wrist accelerates more than this [m/s^2] range 0.01..20 (live)
   grasp:
     receive_stiffness: 0.5  # finger stiffness when receiving range 0.05..1 (live)
     verify_effort: 0.2  # finger resistance that verifies the grasp [Nm] range 0.001..2 (live)

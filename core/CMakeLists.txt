@@ -39,6 +39,7 @@ add_library(hs_core
   src/motion/retreat.cpp
   src/transfer/filters.cpp
   src/transfer/force_trigger.cpp
+  src/transfer/load_trigger.cpp
   src/transfer/visual_trigger.cpp
   src/transfer/transfer.cpp
   src/gaze/gaze.cpp

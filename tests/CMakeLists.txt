@@ -37,6 +37,7 @@ hs_test_suite(hs_motion_tests LIBS hs::core SOURCES
 hs_test_suite(hs_transfer_tests LIBS hs::core SOURCES
   unit/transfer/filters_test.cpp
   unit/transfer/trigger_test.cpp
+  unit/transfer/load_trigger_test.cpp
   unit/transfer/stack_test.cpp
 )
 

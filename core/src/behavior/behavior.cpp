@@ -112,6 +112,9 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
   // the triggers are watched from the start of the reach (before it the torso may still turn)
   if (d.reach && !monitoring_) d.start_monitoring = monitoring_ = true;
   d.monitor = handover && monitoring_;
+  // a give that did not happen: the arm retreats with the object, but a person who took hold of
+  // it as the reach timed out must not be pulled along: the wrist still lets go
+  if (phase_ == HandoverPhase::kRetreat && in.robot_carries && monitoring_) d.monitor = d.wrist_only = true;
   d.proactive = proactive_ && in.static_otp;
   d.start_retreat = entered_ && phase_ == HandoverPhase::kRetreat;
   d.hold = phase_ == HandoverPhase::kStopped || phase_ == HandoverPhase::kHeld;

@@ -173,6 +173,7 @@ Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::o
   // the force and visual chains run every tick (their filters stay settled); the logic acts only
   // while the behaviour monitors a handover
   if (!decision_.monitor) transfer_.stop();
+  transfer_.set_wrist_only(decision_.wrist_only);
   append(out, transfer_.step(now, batch, perception_, motion, decision_.operator_trigger));
   if (decision_.start_retreat) append(out, motion_.retreat(now, q));
 

@@ -12,9 +12,10 @@ TransferStage::TransferStage(const RobotModel& model, const Params& params)
       torso_link_(model.require_link(params.model.frames.torso_upper)) {
   for (Side side : {Side::kRight, Side::kLeft}) {
     const std::string& frame = side == Side::kRight ? params.model.frames.handover_right : params.model.frames.handover_left;
+    const std::string& ft = side == Side::kRight ? params.model.frames.ft_right : params.model.frames.ft_left;
     Arm a{model.chain(params.model.frames.torso_upper, frame), model.require_link(frame),
-          hand_variable(model, params.model.frames, side).value_or(-1), 1.0,
-          ForceTrigger(params.transfer.force, params.sim.robot.rate)};
+          hand_variable(model, params.model.frames, side).value_or(-1), model.require_link(ft), 1.0,
+          ForceTrigger(params.transfer.force, params.sim.robot.rate), LoadTrigger(params.transfer.load)};
     if (a.hand_var >= 0) a.hand_max = model.variable_limits(a.hand_var).upper;
     arms_.push_back(std::move(a));
   }
@@ -22,7 +23,10 @@ TransferStage::TransferStage(const RobotModel& model, const Params& params)
 
 void TransferStage::set_params(const Params& params) {
   params_ = params;
-  for (Arm& a : arms_) a.force.set_params(params.transfer.force);
+  for (Arm& a : arms_) {
+    a.force.set_params(params.transfer.force);
+    a.load.set_params(params.transfer.load);
+  }
 }
 
 void TransferStage::start(Seconds now, bool giving, Side arm) {
@@ -30,7 +34,10 @@ void TransferStage::start(Seconds now, bool giving, Side arm) {
   arm_ = arm;
   started_ = now;
   logic_.start(now, arm, giving);
+  wrist_only_ = false;
+  for (Arm& a : arms_) a.load.disarm();
   arms_[static_cast<int>(arm)].force.rearm();
+  if (giving) arms_[static_cast<int>(arm)].load.rearm(params_.object.mass);
   visual_.rearm();
 }
 
@@ -42,12 +49,17 @@ Commands TransferStage::step(Seconds now, const SensorBatch& batch, const Percep
   for (Side side : {Side::kRight, Side::kLeft}) {
     Arm& a = arms_[static_cast<int>(side)];
     if (!batch.joints.empty()) a.force.set_joints(a.chain.extract(batch.joints.back().position));
+    if (a.load.armed())
+      for (const auto& js : batch.joints) a.load.set_sensor(js.stamp, model_.relative_pose(js.position, a.ft_link));
     const std::string controller = arm_controller(side);
     for (const auto& t : sent.trajectories)
       if (t.controller == controller && !t.points.empty())
         a.force.add_command(now, t.points.back().positions, t.points.back().time_from_start);
     for (const auto& w : batch.wrenches)
-      if (w.side == side) a.force.add_wrench(w);
+      if (w.side == side) {
+        a.force.add_wrench(w);
+        a.load.add_wrench(w);
+      }
     a.force.update(carrying_ && side == arm_);
   }
   // the arm sets off with the reach: its start jolt reaches the wrist before the arm term of the
@@ -73,8 +85,10 @@ Commands TransferStage::step(Seconds now, const SensorBatch& batch, const Percep
   seen_history_ = history.size();
 
   TransferLogic::Inputs in;
-  in.visual = visual_.triggered_at();
+  if (!wrist_only_) in.visual = visual_.triggered_at();
+  // the wrist: a quick change (the force derivative) or a lasting one (the load), the earlier
   in.force = arm.force.triggered_at();
+  if (const auto load = arm.load.triggered_at(); load && carrying_ && (!in.force || *load < *in.force)) in.force = load;
   in.operator_trigger = operator_trigger;
   in.hand_effort = hand_effort_;
   in.hand_closed = hand_closure_ >= 0.98 * arm.hand_max;
@@ -92,6 +106,8 @@ void TransferStage::fill(Scene& scene) const {
   if (logic_.state() == TransferState::kIdle) return;
   const ForceTrigger& f = force();
   scene.signals.push_back({"transfer: force signal [N/sample]", f.signal(), f.threshold(carrying_)});
+  if (carrying_ && current().load.referenced())
+    scene.signals.push_back({"transfer: wrist load change [N]", current().load.change(), current().load.threshold()});
   if (const auto d = visual_.distance())
     scene.signals.push_back({"transfer: hand to handover frame [m]", *d, params_.transfer.visual.distance});
   for (const auto& t : logic_.triggers())

@@ -316,6 +316,27 @@ TEST(Behavior, TimeoutsAndFailuresRecover) {
   }
 }
 
+TEST(Behavior, AGiveThatTimedOutRetreatsWatchingTheWristOnly) {
+  Driver d;
+  d.in.robot_carries = true;
+  approach_and_reach(d);
+  EXPECT_TRUE(d.last.monitor);
+  EXPECT_FALSE(d.last.wrist_only);  // during the reach every trigger counts
+  ASSERT_TRUE(d.until(HandoverPhase::kRetreat, d.params.reach_timeout + 1.0));
+  // still carrying: a person who took hold meanwhile is let go of, by the wrist's triggers only
+  EXPECT_TRUE(d.last.monitor);
+  EXPECT_TRUE(d.last.wrist_only);
+  d.in.robot_carries = false;  // the hand opened: the person has it
+  d.tick();
+  EXPECT_FALSE(d.last.monitor);
+  EXPECT_FALSE(d.last.wrist_only);
+  // a receive that timed out retreats empty: nothing to watch
+  Driver r;
+  approach_and_reach(r);
+  ASSERT_TRUE(r.until(HandoverPhase::kRetreat, r.params.reach_timeout + 1.0));
+  EXPECT_FALSE(r.last.monitor);
+}
+
 TEST(Behavior, TurnsTheTorsoTowardsThePersonWithinItsLimits) {
   Driver d;
   d.in.person_distance = 2.0;

@@ -104,6 +104,7 @@ struct BehaviorDecision {
   bool new_handover = false;      ///< a new handover begins (once, entering Base Reach)
   bool start_monitoring = false;  ///< start the transfer monitoring now (once per handover, as the reach starts)
   bool monitor = false;           ///< triggers are watched
+  bool wrist_only = false;        ///< only the wrist's triggers count (retreating with the object: someone holds on)
   bool start_retreat = false;     ///< plan and send the retreat now (once per entry)
   bool hold = false;              ///< emergency stop or stuck: the arm holds, the grasp stays
   bool readiness_motion = false;  ///< the small arm motion signalling readiness (once, at the end of the approach)

@@ -80,6 +80,37 @@ struct VisualTriggerParams {
   }
 };
 
+/// The load trigger (ours; the thesis has only the force derivative): while the robot carries,
+/// the wrist force against what the hand and the object weigh and their inertia, in the robot's
+/// frame. A person who takes hold of the offered object takes some of its weight (or pulls), a
+/// lasting change the derivative of the force trigger does not see when it builds up gently.
+struct LoadTriggerParams {
+  bool enabled = true;
+  double hand_mass = 0.55;         // [kg] calibrated mass below the wrist sensor, without the object
+  double threshold = 1.0;          // [N] lasting change of the wrist force that means someone holds the object
+  double hold_time = 0.2;          // [s] the change must last this long
+  double reference_time = 0.3;     // [s] of quiet samples after arming that estimate the sensor's offset
+  double time_constant = 0.05;     // [s] first-order low-pass of the force change and the wrist acceleration
+  double max_acceleration = 0.6;   // [m/s^2] the change does not count while the wrist accelerates more
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v(s.enabled, {.name = "enabled", .live = true, .doc = "watch the carried load while giving"});
+    v(s.hand_mass, {.name = "hand_mass", .unit = "kg", .min = 0, .max = 5, .live = true,
+                    .doc = "calibrated mass below the wrist F/T sensor (without the object)"});
+    v(s.threshold, {.name = "threshold", .unit = "N", .min = 0.05, .max = 20, .live = true,
+                    .doc = "lasting wrist force change (weight taken, pull) that triggers the release"});
+    v(s.hold_time, {.name = "hold_time", .unit = "s", .min = 0, .max = 5, .live = true,
+                    .doc = "the change must last this long"});
+    v(s.reference_time, {.name = "reference_time", .unit = "s", .min = 0.01, .max = 5, .live = true,
+                         .doc = "quiet samples after arming that estimate the sensor offset"});
+    v(s.time_constant, {.name = "time_constant", .unit = "s", .min = 0.001, .max = 1, .live = true,
+                        .doc = "low-pass of the force change and the wrist acceleration"});
+    v(s.max_acceleration, {.name = "max_acceleration", .unit = "m/s^2", .min = 0.01, .max = 20, .live = true,
+                           .doc = "the change does not count while the wrist accelerates more than this"});
+  }
+};
+
 /// What happens after a trigger: the giver opens, the receiver closes softly and verifies.
 struct GraspParams {
   double receive_stiffness = 0.5;  // [1] finger stiffness of the receiving power grasp
@@ -103,12 +134,14 @@ struct GraspParams {
 struct TransferParams {
   ForceTriggerParams force;
   VisualTriggerParams visual;
+  LoadTriggerParams load;
   GraspParams grasp;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v.group("force", s.force);
     v.group("visual", s.visual);
+    v.group("load", s.load);
     v.group("grasp", s.grasp);
   }
 };
