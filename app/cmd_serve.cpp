@@ -65,6 +65,18 @@ int serve(const Context& ctx, const ServeArgs& args) {
     http->set_document("/params.json", mr::encode_params_table(ctx.registry, params, revision), "application/json");
     std::printf("serve: robot assets and parameter table on http://%s:%d/ (%zu files)\n", host.c_str(), http->port(),
                 description.asset_count);
+    // the reference headset client (docs/web_client.md) from the same server
+    if (!settings.http.web_client.empty()) {
+      try {
+        const std::size_t files = mr::serve_web_client(*http, ctx.resolve(settings.http.web_client));
+        const std::string ws = settings.http.ws_url.empty() ? "ws://" + host + ":9001" : settings.http.ws_url;
+        std::printf("serve: web client (%zu files), open http://%s:%d/client/?broker=%s&site=%s&robot=%s&view=operator\n"
+                    "       (add &user=NAME&pass=PASSWORD for the broker's ACL; view=participant for the participant's overlay)\n",
+                    files, host.c_str(), http->port(), ws.c_str(), args.site.c_str(), args.robot_id.c_str());
+      } catch (const InputError& e) {
+        spdlog::warn("serve: the web client is not served: {}", e.what());
+      }
+    }
   }
   bridge.set_source("sim:" + scenario.name);
   bridge.set_description(description);

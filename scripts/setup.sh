@@ -13,7 +13,12 @@ packages=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  chromium
 )
+# Node.js and npm for the web client (mr_bridge/web_client); the machine's own when it has them
+# (Debian's npm conflicts with a Node.js that bundles npm)
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -30,6 +35,25 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 else
   echo "setup: all ${#packages[@]} Debian packages already installed"
+fi
+
+# the web client's npm packages (three, mqtt; playwright-core for its test, driving Debian's
+# chromium: no browser download) exactly as the lock file says; skipped when node_modules already
+# matches the lock (npm writes node_modules/.package-lock.json on every install)
+web="$here/mr_bridge/web_client"
+node_major=$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)
+((node_major >= 20)) || echo "setup: warning: Node.js $(node --version 2>/dev/null || echo missing) is older than 20 (playwright-core needs 20)" >&2
+if [[ -f $web/node_modules/.package-lock.json ]] &&
+   node -e '
+     const fs = require("fs"), [lock, installed] = process.argv.slice(1).map((f) => JSON.parse(fs.readFileSync(f, "utf8")).packages);
+     const want = Object.entries(lock).filter(([k]) => k !== "");
+     process.exit(want.every(([k, v]) => installed[k] && installed[k].version === v.version && installed[k].integrity === v.integrity) &&
+                  Object.keys(installed).length === want.length ? 0 : 1);' \
+     "$web/package-lock.json" "$web/node_modules/.package-lock.json"; then
+  echo "setup: web client packages up to date"
+else
+  echo "setup: installing the web client's npm packages (npm ci in mr_bridge/web_client)"
+  (cd "$web" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
 fi
 
 [[ ${1:-} == --no-build ]] && exit 0

@@ -1,16 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One GoogleTest executable: hs_test_suite(NAME LIBS lib... SOURCES file...). Every suite knows
-# the source tree (HS_SOURCE_DIR) and the test data folder (HS_TEST_DATA).
+# One GoogleTest executable: hs_test_suite(NAME LIBS lib... SOURCES file... [LABELS label...]).
+# Every suite knows the source tree (HS_SOURCE_DIR) and the test data folder (HS_TEST_DATA).
 function(hs_test_suite name)
-  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   hs_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # Pure unit tests of core/, one folder per module.
@@ -124,7 +128,7 @@ target_link_libraries(hs_mr_tests PRIVATE nlohmann_json::nlohmann_json)
 find_program(MOSQUITTO_EXE mosquitto PATHS /usr/sbin)
 if(MOSQUITTO_EXE)
   find_package(PahoMqttCpp REQUIRED)
-  hs_test_suite(hs_mr_broker_tests LIBS hs::mr SOURCES
+  hs_test_suite(hs_mr_broker_tests LIBS hs::mr LABELS mqtt SOURCES
     integration/mr_broker_test.cpp
     ${PROJECT_SOURCE_DIR}/app/session.cpp
   )
@@ -135,4 +139,28 @@ if(MOSQUITTO_EXE)
   add_dependencies(hs_mr_broker_tests handover-studio)
 else()
   message(WARNING "mosquitto not found: the MQTT broker tests (hs_mr_broker_tests) are not built (apt install mosquitto)")
+endif()
+
+# mr_bridge/web_client/, the reference headset client (docs/web_client.md), under Node: its protocol
+# module (topics, views, the cloud decoder) with Node's test runner, and the page end to end — the
+# broker template on free loopback ports (MQTT + WebSockets), `serve` on the simulator serving the
+# page, headless Chromium (Debian's, through playwright-core from `npm ci`, scripts/setup.sh) in the
+# operator and the participant view; screenshots land in this build folder. `ctest -L mqtt` runs
+# them with the broker tests.
+find_program(NODE_EXE node)
+find_program(CHROMIUM_EXE chromium PATHS /usr/bin)
+set(HS_WEB_CLIENT_DIR ${PROJECT_SOURCE_DIR}/mr_bridge/web_client)
+if(NODE_EXE)
+  add_test(NAME hs_web_client_protocol COMMAND ${NODE_EXE} --test ${HS_WEB_CLIENT_DIR}/test/protocol.test.mjs)
+  set_tests_properties(hs_web_client_protocol PROPERTIES LABELS "mqtt;web_client" TIMEOUT 60)
+  if(MOSQUITTO_EXE AND CHROMIUM_EXE)
+    add_test(NAME hs_web_client_test COMMAND ${NODE_EXE} ${HS_WEB_CLIENT_DIR}/test/web_client.test.mjs)
+    set_tests_properties(hs_web_client_test PROPERTIES
+      LABELS "mqtt;web_client" TIMEOUT 90 PROCESSORS 2
+      ENVIRONMENT "HS_EXE=$<TARGET_FILE:handover-studio>;HS_SOURCE_DIR=${PROJECT_SOURCE_DIR};HS_OUT_DIR=${CMAKE_CURRENT_BINARY_DIR};HS_MOSQUITTO=${MOSQUITTO_EXE};HS_CHROMIUM=${CHROMIUM_EXE}")
+  else()
+    message(WARNING "mosquitto or chromium not found: the web client test (hs_web_client_test) is not run (scripts/setup.sh installs both)")
+  endif()
+else()
+  message(WARNING "node not found: the web client tests are not run (apt install nodejs npm)")
 endif()

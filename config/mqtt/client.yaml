@@ -31,6 +31,8 @@ http:
   bind: 0.0.0.0
   port: 8088
   public_host: ""     # the host name headsets use to reach this machine; empty: the broker host
+  web_client: mr_bridge/web_client   # the reference headset client, served at /client/ (empty: off)
+  ws_url: ""          # the broker's WebSockets URL the client link names; empty: ws://HOST:9001
 anchor:
   manual: false       # true: publish the pose below as the anchor (robot world in the headset frame)
   position: [0, 0, 0]

@@ -1,6 +1,7 @@
 #include "hs/mr/http_server.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/params/yaml.hpp"  // read_text_file
 
 #include <nlohmann/json.hpp>
 
@@ -13,7 +14,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,6 +28,10 @@ std::string content_type_of(const std::filesystem::path& p) {
   if (ext == ".json") return "application/json";
   if (ext == ".dae") return "model/vnd.collada+xml";
   if (ext == ".png") return "image/png";
+  // the web client: module scripts need a JavaScript type, browsers refuse them otherwise
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
   return "application/octet-stream";
 }
 
@@ -93,16 +97,19 @@ std::vector<AssetRef> HttpServer::add_directory(const std::string& prefix, const
     if (e.is_regular_file()) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    std::ifstream in(f, std::ios::binary);
-    if (!in) throw InputError({f.string()}, "cannot read asset");
-    std::ostringstream ss;
-    ss << in.rdbuf();
+    std::string content = read_text_file(f);
     const std::string rel = std::filesystem::relative(f, dir).generic_string();
-    AssetRef ref{rel, base_url + rel, content_version(ss.str()), ss.str().size()};
-    set_document(prefix + rel, ss.str(), content_type_of(f));
+    AssetRef ref{rel, base_url + rel, content_version(content), content.size()};
+    set_document(prefix + rel, std::move(content), content_type_of(f));
     refs.push_back(std::move(ref));
   }
   return refs;
+}
+
+void HttpServer::set_redirect(const std::string& path, const std::string& location) {
+  auto doc = std::make_shared<const Document>(Document{"moved to " + location + "\n", "text/plain", location});
+  std::lock_guard lock(mutex_);
+  docs_[path] = std::move(doc);
 }
 
 void HttpServer::run() {
@@ -129,8 +136,10 @@ void HttpServer::handle(int fd) {
   std::istringstream line(request.substr(0, request.find("\r\n")));
   std::string method, target, version;
   line >> method >> target >> version;
-  auto respond = [&](int status, const char* reason, const std::string& type, const std::string& body, bool head) {
+  auto respond = [&](int status, const char* reason, const std::string& type, const std::string& body, bool head,
+                     const std::string& location = {}) {
     std::string out = "HTTP/1.0 " + std::to_string(status) + " " + reason + "\r\n";
+    if (!location.empty()) out += "Location: " + location + "\r\n";
     out += "Content-Type: " + type + "\r\nContent-Length: " + std::to_string(body.size()) + "\r\n";
     out += "Access-Control-Allow-Origin: *\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n";
     if (!head) out += body;
@@ -144,6 +153,8 @@ void HttpServer::handle(int fd) {
     if (const auto it = docs_.find(path); it != docs_.end()) doc = it->second;
   }
   if (!doc) return respond(404, "Not Found", "text/plain", "not found\n", method == "HEAD");
+  if (!doc->location.empty())
+    return respond(301, "Moved Permanently", doc->type, doc->content, method == "HEAD", doc->location);
   respond(200, "OK", doc->type, doc->content, method == "HEAD");
 }
 
@@ -167,6 +178,68 @@ RobotDescription serve_robot_assets(HttpServer& server, const std::filesystem::p
   d.asset_count = refs.size();
   d.joints = joints;
   return d;
+}
+
+namespace {
+
+/// A listed file name: relative, forward slashes, no empty, "." or ".." parts, no backslash.
+bool plain_relative(const std::string& name) {
+  if (name.empty() || name.front() == '/' || name.find('\\') != std::string::npos) return false;
+  std::size_t from = 0;
+  while (from <= name.size()) {
+    const std::size_t to = std::min(name.find('/', from), name.size());
+    const std::string part = name.substr(from, to - from);
+    if (part.empty() || part == "." || part == "..") return false;
+    from = to + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::size_t serve_web_client(HttpServer& server, const std::filesystem::path& dir) {
+  const std::filesystem::path list = dir / "files.json";
+  if (!std::filesystem::is_regular_file(list)) throw InputError({list.string()}, "web client file list not found");
+  nlohmann::json files;
+  try {
+    files = nlohmann::json::parse(read_text_file(list));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError({list.string()}, std::string("not JSON: ") + e.what());
+  }
+  if (!files.is_object() || !files.contains("page") || !files["page"].is_array())
+    throw InputError({list.string()}, "expected {\"page\": [names], \"node_modules\": [names]}");
+  // everything is read first: a missing file leaves the server as it was
+  std::vector<std::pair<std::string, std::filesystem::path>> served;  // URL path, file
+  for (const char* group : {"page", "node_modules"}) {
+    if (!files.contains(group)) continue;
+    if (!files[group].is_array())
+      throw InputError({list.string()}, std::string("\"") + group + "\": expected an array of file names");
+    const std::filesystem::path root = std::string(group) == "page" ? dir : dir / "node_modules";
+    const std::string url_root = std::string(group) == "page" ? "/client/" : "/client/node_modules/";
+    for (const auto& entry : files[group]) {
+      if (!entry.is_string() || !plain_relative(entry.get<std::string>()))
+        throw InputError({list.string()},
+                         std::string("\"") + group + "\": " + entry.dump() + " is not a plain relative file name");
+      const std::string name = entry.get<std::string>();
+      if (std::string(group) == "page" && name.starts_with("node_modules/"))
+        throw InputError({list.string()}, "\"page\": '" + name + "': list node_modules files under \"node_modules\"");
+      const std::filesystem::path f = root / name;
+      if (!std::filesystem::is_regular_file(f))
+        throw InputError({f.string()},
+                         std::string("web client file not found") +
+                             (std::string(group) == "node_modules" ? " (run `npm ci` in " + dir.string() + ")" : ""));
+      served.emplace_back(url_root + name, f);
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> contents;
+  for (const auto& [path, f] : served) contents.emplace_back(path, read_text_file(f));
+  for (std::size_t i = 0; i < served.size(); ++i) {
+    const std::string type = content_type_of(served[i].second);
+    if (served[i].first == "/client/index.html") server.set_document("/client/", contents[i].second, type);
+    server.set_document(contents[i].first, std::move(contents[i].second), type);
+  }
+  server.set_redirect("/client", "/client/");
+  return served.size();
 }
 
 HttpResponse http_get(int port, const std::string& path, const std::string& method) {

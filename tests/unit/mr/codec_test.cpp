@@ -10,7 +10,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -428,6 +431,49 @@ TEST(MrHttp, ServesGivenDocumentsOnly) {
   EXPECT_EQ(http_get(server.port(), "/robot/floka.urdf", "POST").status, 405);
   server.set_document("/params.json", "{}", "application/json");
   EXPECT_EQ(http_get(server.port(), "/params.json").body, "{}");
+}
+
+// The web client's folder: only what files.json lists (page files and the node_modules files the
+// page imports), with types a browser accepts for module scripts; nothing else of the folder.
+TEST(MrHttp, ServesTheWebClientsListedFilesOnly) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hs_web_client_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "node_modules/lib/dist");
+  auto write = [&](const fs::path& rel, const std::string& text) { std::ofstream(dir / rel) << text; };
+  write("index.html", "<!doctype html><title>c</title>");
+  write("client.js", "export const x = 1;");
+  write("secret.txt", "not listed");
+  write("node_modules/lib/dist/lib.js", "export default 2;");
+  write("node_modules/lib/package.json", "{}");
+  write("files.json", R"({"page":["index.html","client.js"],"node_modules":["lib/dist/lib.js"]})");
+  HttpServer server("127.0.0.1", 0);
+  EXPECT_EQ(serve_web_client(server, dir), 3u);
+  const HttpResponse page = http_get(server.port(), "/client/");
+  EXPECT_EQ(page.status, 200);
+  EXPECT_EQ(page.body, "<!doctype html><title>c</title>");
+  EXPECT_NE(page.headers.find("Content-Type: text/html"), std::string::npos);
+  EXPECT_EQ(http_get(server.port(), "/client/index.html?broker=ws://x:9001&site=lab").status, 200);
+  const HttpResponse js = http_get(server.port(), "/client/node_modules/lib/dist/lib.js");
+  EXPECT_EQ(js.status, 200);
+  EXPECT_NE(js.headers.find("Content-Type: text/javascript"), std::string::npos);
+  const HttpResponse moved = http_get(server.port(), "/client");
+  EXPECT_EQ(moved.status, 301);
+  EXPECT_NE(moved.headers.find("Location: /client/"), std::string::npos);
+  for (const char* path : {"/client/secret.txt", "/client/files.json", "/client/node_modules/lib/package.json",
+                           "/client/../secret.txt", "/client/node_modules/../secret.txt", "/secret.txt"})
+    EXPECT_EQ(http_get(server.port(), path).status, 404) << path;
+  // a list that names anything outside, or a file that is not there, is refused whole
+  for (const char* bad : {R"({"page":["../secret.txt"]})", R"({"page":["/etc/passwd"]})",
+                          R"({"page":["index.html"],"node_modules":["lib/../../secret.txt"]})",
+                          R"({"page":["node_modules/lib/package.json"]})", R"({"page":["missing.js"]})",
+                          R"({"page":"index.html"})", "not json"}) {
+    write("files.json", bad);
+    HttpServer other("127.0.0.1", 0);
+    EXPECT_THROW(serve_web_client(other, dir), InputError) << bad;
+    EXPECT_EQ(http_get(other.port(), "/client/").status, 404) << bad;
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -35,6 +35,8 @@ struct HttpSettings {
   std::string bind = "0.0.0.0";
   int port = 8088;           // 0: any free port
   std::string public_host;   // host name clients use in URLs; empty: the broker host
+  std::string ws_url;        // the broker's WebSockets URL the web client link names; empty: ws://HOST:9001
+  std::string web_client = "mr_bridge/web_client";  // the reference web client's folder; empty: not served
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -42,6 +44,10 @@ struct HttpSettings {
     v(s.bind, {.name = "bind", .doc = "address the HTTP server listens on"});
     v(s.port, {.name = "port", .unit = "1", .min = 0, .max = 65535, .doc = "HTTP port (0: any free port)"});
     v(s.public_host, {.name = "public_host", .doc = "host name in the announced URLs (empty: the broker's host)"});
+    v(s.web_client,
+      {.name = "web_client",
+       .doc = "folder of the reference web client served at /client/ (relative: to the asset root; empty: off)"});
+    v(s.ws_url, {.name = "ws_url", .doc = "broker WebSockets URL in the printed client link (empty: ws://HOST:9001)"});
   }
 };
 
