@@ -51,6 +51,7 @@ Commands MotionStage::step(Seconds now, const VecX& robot_q, const PredictionSta
       reached_for_handover_ = true;
       root_in_world_ = model_.relative_pose(robot_q, torso_link_);
       arm_ = choose_arm(root_in_world_.inverse() * *otp);
+      active().set_vertical(root_in_world_.linear().transpose() * Vec3::UnitZ());
       const Vec3 goal = goal_in_root(*otp);
       if (auto bt = active().start(now, goal, robot_q, params_.motion)) {
         out.trajectories.push_back(std::move(*bt));

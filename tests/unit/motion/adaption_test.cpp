@@ -130,6 +130,23 @@ TEST(Orientation, KeepOrFaceAwayFromTheShoulder) {
   EXPECT_LE(turned, std::acos(std::clamp(from.dot(to), -1.0, 1.0)) + 0.5);
 }
 
+TEST(Orientation, UprightTurnsTheObjectAxisOntoTheVerticalTheShortestWay) {
+  const auto& chain = right_arm();
+  Iso3 end = chain.fk(arm_q({13, 0, 0, 55, 90, 0, 0}));
+  const Vec3 shoulder = chain.first_joint_position(), goal = end.translation();
+  for (const Vec3& vertical : {Vec3(Vec3::UnitZ()), Vec3(Vec3(0.3, 0.0, 1.0).normalized())}) {  // upright, pitched torso
+    for (const double tilt : {0.2, 0.7, 2.6}) {  // 2.6 rad: nearly upside down, the nearer end turns up
+      Iso3 e = end;
+      e.linear() = Eigen::AngleAxisd(tilt, Vec3(1, 1, 0).normalized()).toRotationMatrix();
+      const Mat3 up = adaption_orientation(AdaptionOrientation::kUpright, e, shoulder, goal, vertical);
+      EXPECT_NEAR((up * up.transpose() - Mat3::Identity()).norm(), 0.0, 1e-12);
+      EXPECT_NEAR(std::abs(up.col(2).dot(vertical)), 1.0, 1e-12) << "the object's axis is vertical";
+      const double off = std::acos(std::min(1.0, std::abs(e.linear().col(2).dot(vertical))));
+      EXPECT_NEAR(Eigen::AngleAxisd(up * e.linear().transpose()).angle(), off, 1e-9) << "by the smallest turn";
+    }
+  }
+}
+
 TEST(Adaption, StepsTowardsTheGoalWithinTheSpeedClampAndTheLimits) {
   const RobotModel& model = test::floka();
   const auto& chain = right_arm();
@@ -151,6 +168,15 @@ TEST(Adaption, StepsTowardsTheGoalWithinTheSpeedClampAndTheLimits) {
   const VecX limit = adaption_speed_limit(chain, p) / p.rate;
   for (int i = 0; i < dq.size(); ++i) EXPECT_LE(std::abs(dq[i]), limit[i] + 1e-12) << i;
   EXPECT_NEAR((dq.cwiseAbs().cwiseQuotient(limit)).maxCoeff(), 1.0, 1e-9) << "a far goal: the clamp binds";
+  {
+    // nothing to turn (keep_bt_end, the BT's own orientation): the reserve goes back to the position
+    AdaptionParams keep = p;
+    keep.orientation = AdaptionOrientation::kKeepBtEnd;
+    Adaption a0(chain, "right_arm", checker);
+    a0.start(goal, q, end);
+    const auto s0 = a0.step(robot, keep);
+    EXPECT_NEAR(((s0.target - q).cwiseAbs().cwiseQuotient(limit)).maxCoeff(), 1.0, 1e-9) << "all of the speed";
+  }
   EXPECT_TRUE(chain.within_limits(s.target));
   EXPECT_LT((goal - chain.fk(s.target).translation()).norm(), (goal - end.translation()).norm()) << "closer";
   EXPECT_NEAR(s.position_error, 0.15 * std::sqrt(1 + 1.0 / 9 + 4.0 / 9), 1e-9);
@@ -213,6 +239,37 @@ TEST(Adaption, ThePositionComesFirstAndTheOrientationOnlyInWhatItLeavesFree) {
   const VecX weighted = dls_step(j, share * e, with.damping, with.rotation_priority);
   const VecX position = dls_step(j, share * e, with.damping, 0.0);
   EXPECT_GT((j.topRows<3>() * weighted - j.topRows<3>() * position).norm(), 1e-3 * (j.topRows<3>() * position).norm());
+}
+
+TEST(Adaption, TurnsTheHandUprightAndStillReachesTheGoal) {
+  // the BT ended with the grasp axis 22 degrees off the vertical, the goal 0.15 m away (the speed
+  // clamp binds): upright, the hand arrives with its axis vertical; keeping the BT's orientation
+  // it arrives as tilted as it left
+  const RobotModel& model = test::floka();
+  const auto& chain = right_arm();
+  SelfCollisionChecker checker(model, params().model.collision);
+  const VecX q = arm_q({13, 0, 0, 55, 90, 0, 0});
+  const Iso3 end = chain.fk(q);
+  const Vec3 goal = end.translation() + Vec3(0.1, 0.05, 0.1);
+  const auto tilt = [&](const VecX& qq) { return std::acos(std::min(1.0, std::abs(chain.fk(qq).linear().col(2).z()))); };
+  const auto run = [&](AdaptionOrientation orientation, int cycles) {
+    AdaptionParams p;
+    p.orientation = orientation;
+    Adaption at(chain, "right_arm", checker);
+    at.start(goal, q, end);
+    VecX robot = model.zero_state();
+    for (int k = 0; k < cycles; ++k) {
+      chain.insert(at.reference(), robot);
+      if (!at.step(robot, p).command) break;
+    }
+    return at.reference();
+  };
+  ASSERT_GT(tilt(q), 0.3);
+  const VecX up = run(AdaptionOrientation::kUpright, 1000), keep = run(AdaptionOrientation::kKeepBtEnd, 1000);
+  EXPECT_LT((goal - chain.fk(up).translation()).norm(), 0.005);
+  EXPECT_LT((goal - chain.fk(keep).translation()).norm(), 0.005);
+  EXPECT_LT(tilt(up), 0.05) << "upright at the goal";
+  EXPECT_NEAR(tilt(keep), tilt(q), 0.02) << "the BT's orientation kept";
 }
 
 TEST(Adaption, ACommandInCollisionIsWithheldWithItsReason) {

@@ -50,8 +50,12 @@ Vec3 orientation_error(const Mat3& current, const Mat3& target);
 /// The handover-frame orientation the AT steers to (thesis 7.2.3): the one at the end of the BT
 /// (`kKeepBtEnd`), or that orientation turned by the smallest rotation that makes the hand face
 /// away from the shoulder towards the goal (`kAwayFromShoulder`): the frame axis that pointed most
-/// along shoulder -> hand at the BT's end is turned onto shoulder -> goal.
-Mat3 adaption_orientation(AdaptionOrientation strategy, const Iso3& bt_end, const Vec3& shoulder, const Vec3& goal);
+/// along shoulder -> hand at the BT's end is turned onto shoulder -> goal; or that orientation
+/// turned by the smallest rotation that makes its z axis — the object's axis — vertical
+/// (`kUpright`, `vertical`: the world's up in the root frame), so that a bottle a person holds
+/// out upright lies in the grasp, and one the robot offers is upright.
+Mat3 adaption_orientation(AdaptionOrientation strategy, const Iso3& bt_end, const Vec3& shoulder, const Vec3& goal,
+                          const Vec3& vertical = Vec3::UnitZ());
 
 /// The per-joint speed clamp v_i = min(joint_speed_limit, URDF limit) [rad/s].
 VecX adaption_speed_limit(const KinematicChain& chain, const AdaptionParams& p);
@@ -70,6 +74,8 @@ class Adaption {
   void start(const Vec3& goal, const VecX& q_start, const Iso3& bt_end);
   void set_goal(const Vec3& goal) { goal_ = goal; }
   const Vec3& goal() const { return goal_; }
+  /// The world's up direction in the arm's root frame (the torso may be pitched).
+  void set_vertical(const Vec3& up) { vertical_ = up.normalized(); }
 
   struct Step {
     std::optional<JointTrajectory> command;  ///< checked, to send now; nothing when it would collide
@@ -93,6 +99,7 @@ class Adaption {
   const SelfCollisionChecker* clearance_;
   Vec3 goal_ = Vec3::Zero();
   Iso3 bt_end_ = Iso3::Identity();
+  Vec3 vertical_ = Vec3::UnitZ();
   VecX q_ref_;
   VecX posture_;  ///< the BT's final joints: the null-space target
 };

@@ -34,6 +34,8 @@ class Reach {
   std::optional<JointTrajectory> start(Seconds now, const Vec3& goal, const VecX& robot_q, const MotionParams& p);
   /// A new goal (the OTP moved); the BT keeps running, the AT follows it.
   void set_goal(const Vec3& goal);
+  /// The world's up direction in the arm's root frame, for the adaption's upright orientation.
+  void set_vertical(const Vec3& up) { adaption_.set_vertical(up); }
   /// One cycle: the AT command to send now, or nothing (BT still running, done, stopped).
   std::optional<JointTrajectory> step(Seconds now, const VecX& robot_q, const MotionParams& p);
   /// Ends the reach (e.g. the transfer happened); the arm stops at its last command.

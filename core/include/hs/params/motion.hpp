@@ -31,8 +31,8 @@ struct BaseTrajectoryParams {
 };
 
 /// How the adaption orients the handover frame (thesis 7.2.3).
-enum class AdaptionOrientation { kKeepBtEnd, kAwayFromShoulder };
-inline constexpr std::string_view kAdaptionOrientationNames[] = {"keep_bt_end", "away_from_shoulder"};
+enum class AdaptionOrientation { kKeepBtEnd, kAwayFromShoulder, kUpright };
+inline constexpr std::string_view kAdaptionOrientationNames[] = {"keep_bt_end", "away_from_shoulder", "upright"};
 
 /// The adaptive trajectory (AT): damped least squares (eq 7.5) on the current joint positions, one
 /// short JTC command per cycle. Defaults: the thesis's main adaption (HANDOVER.md §4: goal damping
@@ -42,11 +42,12 @@ struct AdaptionParams {
   double damping = 0.1;             // [1] lambda of eq 7.5 (on the weighted task, metres and radians)
   double goal_damping = 0.8;        // [1] share of the remaining goal error commanded per cycle
   double rotation_priority = 0.3;   // [1] gain of the orientation task, solved where the position leaves room
+  double orientation_reserve = 0.3; // [1] share of each joint's speed the position step leaves to the orientation
   double posture_gain = 1.0;        // [1/s] null-space pull towards the BT's final joints (keeps the elbow off the torso)
   double command_duration = 0.25;   // [s] time_from_start of each command (> one cycle)
   double velocity_scale = 1.0;      // [1] runtime scale of the whole motion's speed
   double joint_speed_limit = 0.15;  // [rad/s] per-joint clamp (safety; never above the URDF limit)
-  AdaptionOrientation orientation = AdaptionOrientation::kKeepBtEnd;
+  AdaptionOrientation orientation = AdaptionOrientation::kUpright;
   double converge_distance = 0.045;  // [m] done when the handover frame is this close to the goal
   double timeout = 6.0;              // [s] from the start of the reach
   double blend_before_end = 0.2;     // [s] the AT replaces the BT this long before the BT ends
@@ -64,6 +65,8 @@ struct AdaptionParams {
                        .doc = "share of the remaining goal error commanded per cycle"});
     v(s.rotation_priority, {.name = "rotation_priority", .unit = "1", .min = 0, .max = 1, .live = true,
                             .doc = "gain of the orientation goal, solved in the position goal's null space (0: position only)"});
+    v(s.orientation_reserve, {.name = "orientation_reserve", .unit = "1", .min = 0, .max = 0.9, .live = true,
+                              .doc = "share of each joint's speed the position step leaves to the orientation goal"});
     v(s.posture_gain, {.name = "posture_gain", .unit = "1/s", .min = 0, .max = 20, .live = true,
                        .doc = "null-space pull of the adaption towards the base trajectory's final joints"});
     v(s.command_duration, {.name = "command_duration", .unit = "s", .min = 0.02, .max = 2, .live = true,
