@@ -10,6 +10,7 @@
 // A threshold sweep repeats every trial with the force threshold scaled, for the trade-off curve.
 #include "commands.hpp"
 #include "eval_common.hpp"
+#include "hs/model/chain.hpp"
 #include "progress.hpp"
 #include "session.hpp"
 
@@ -55,8 +56,8 @@ Record run_trial(const RobotModel& model, const Params& base, const Trial& trial
   Session session(model, params, trial.scenario, trial.seed, bt_directory);
   const SimWorld& world = session.world();
   r.giving = world.object().holder == ObjectHolder::kRobot;
-  const int hf_link[2] = {model.require_link(params.model.frames.handover_right),
-                          model.require_link(params.model.frames.handover_left)};
+  const int hf_link[2] = {model.require_link(handover_frame(params.model.frames, Side::kRight)),
+                          model.require_link(handover_frame(params.model.frames, Side::kLeft))};
   const int torso_link = model.require_link(params.model.frames.torso_upper);
   const double end = std::min(trial.scenario.duration, 25.0);
   Seconds done_at = -1;

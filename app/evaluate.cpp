@@ -1,6 +1,7 @@
 #include "evaluate.hpp"
 
 #include "session.hpp"
+#include "hs/model/chain.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -93,8 +94,8 @@ EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& par
   const HandoverBehavior& behavior = session.stack().behavior();
   r.robot_gives = world.object().holder == ObjectHolder::kRobot;
   // the handover arm is chosen per handover (when its reach starts): both frames, picked per tick
-  const int handover_links[2] = {model.require_link(params.model.frames.handover_right),
-                                 model.require_link(params.model.frames.handover_left)};
+  const int handover_links[2] = {model.require_link(handover_frame(params.model.frames, Side::kRight)),
+                                 model.require_link(handover_frame(params.model.frames, Side::kLeft))};
   const Seconds end = std::min(trial.scenario.duration, limits.max_duration);
 
   std::size_t seen = 0;                // transitions looked at

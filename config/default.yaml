@@ -103,6 +103,7 @@ sim:
     retug_gain: 0.3  # each repetition this share harder range 0..2
     retug_max_factor: 2  # repetitions at most this times the first force range 1..5
     sway: 0.003  # hand sway while holding still [m] range 0..0.05
+    meet_distance: 0.12  # a giver moves the object into a robot hand that stopped this close to it (0: never) [m] range 0..0.5
     patience: 20  # a person gives up after waiting this long [s] range 1..600
     retract_duration: 0.9  # hand retraction time [s] range 0.2..5
     mix_naive: 0.5  # weight of naive persons in a mix range 0..1
@@ -227,7 +228,7 @@ motion:
     planning_time: 1  # planner budget per attempt [s] range 0.01..30 (live)
     attempts: 3  # planning attempts before a safe stop range 1..20 (live)
     resolution: 0.02  # joint-space step of the motion validity checks [rad] range 0.001..0.2 (live)
-    speed: 0.4  # joint speed of the retreat [rad/s] range 0.01..3 (live)
+    speed: 0.55  # joint speed of the retreat [rad/s] range 0.01..3 (live)
     escape_radius: 0.25  # largest joint change the escape from a colliding start may make [rad] range 0..1 (live)
     ready_tolerance: 0.01  # the arm is in the ready pose when every joint is this close [rad] range 1e-04..0.2 (live)
 transfer:
@@ -349,7 +350,7 @@ behavior:
   reach_timeout: 20  # reach and adapt without a transfer this long: retreat [s] range 1..600 (live)
   transfer_timeout: 8  # a transfer that neither releases nor verifies: retreat [s] range 1..120 (live)
   max_regrasps: 5  # empty closings before the robot gives up and retreats range 0..100 (live)
-  retreat_timeout: 10  # a retreat that does not arrive: hold (stuck) [s] range 1..120 (live)
+  retreat_timeout: 5  # a retreat not arrived this long after its planned end: hold (stuck) [s] range 1..120 (live)
   ready_tolerance: 0.05  # every arm joint this close to the ready pose: retreat done [rad] range 0.001..0.5 (live)
   torso_yaw_limit: 0.75  # torso turn towards the person, at most [rad] range 0..2 (live)
   torso_pitch_min: -0.1  # torso tilt, lowest [rad] range -0.3..0.3 (live)

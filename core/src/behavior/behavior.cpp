@@ -82,7 +82,8 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
         go(now, HandoverPhase::kIdle, TransitionCause::kAtReady);
       }
       else if (in.retreat_safe_stop) go(now, HandoverPhase::kHeld, TransitionCause::kSafeStop, in.retreat_reason);
-      else if (now - since_ > p_.retreat_timeout) go(now, HandoverPhase::kHeld, TransitionCause::kTimeout, "retreat");
+      else if (now - since_ > in.retreat_duration + p_.retreat_timeout)
+        go(now, HandoverPhase::kHeld, TransitionCause::kTimeout, "retreat");
       break;
     case HandoverPhase::kHeld:
       if (in.operator_start) go(now, HandoverPhase::kRetreat, TransitionCause::kOperator, "retry");

@@ -1,6 +1,7 @@
 #include "hs/gesture/gestures.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/model/chain.hpp"
 #include "hs/motion/arm_validity.hpp"
 
 #include <algorithm>
@@ -55,9 +56,9 @@ SecondArmGesture::SecondArmGesture(const RobotModel& model, const Params& params
                                    const SelfCollisionChecker& checker)
     : model_(model),
       chain_(model.chain(params.model.frames.torso_upper,
-                         arm == Side::kLeft ? params.model.frames.handover_left : params.model.frames.handover_right)),
+                         handover_frame(params.model.frames, arm))),
       other_(model.chain(params.model.frames.torso_upper,
-                         arm == Side::kLeft ? params.model.frames.handover_right : params.model.frames.handover_left)),
+                         handover_frame(params.model.frames, other(arm)))),
       mirror_(other_, chain_),
       controller_(controller_of(arm)),
       neutral_(std::move(neutral)),

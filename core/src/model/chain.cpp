@@ -263,7 +263,7 @@ KDL::Chain kdl_chain(const RobotModel& model, std::string_view root, std::string
 namespace hs {
 
 std::optional<int> hand_variable(const RobotModel& model, const FrameNames& frames, Side side, std::vector<int>* all) {
-  const int hf = model.require_link(side == Side::kRight ? frames.handover_right : frames.handover_left);
+  const int hf = model.require_link(handover_frame(frames, side));
   const int joint = model.links()[static_cast<std::size_t>(hf)].parent_joint;
   if (joint < 0) return std::nullopt;
   const int mount = model.joints()[static_cast<std::size_t>(joint)].parent_link;

@@ -1,6 +1,7 @@
 #include "hs/model/collision.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/model/chain.hpp"
 
 #include <fcl/broadphase/default_broadphase_callbacks.h>
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -270,7 +271,7 @@ Shape cylinder_shape(double radius, double length) {
 
 AttachedObject held_object(const RobotModel& model, const FrameNames& frames, const ObjectParams& object, Side side) {
   AttachedObject o;
-  o.link = model.require_link(side == Side::kRight ? frames.handover_right : frames.handover_left);
+  o.link = model.require_link(handover_frame(frames, side));
   o.shape = cylinder_shape(object.radius, object.length);
   // the hand: every link below the link the handover frame is mounted on
   const auto& links = model.links();

@@ -326,6 +326,13 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         }
       }
       if (giver_) {
+        // the robot's hand came close and stopped a little short: bring the object into it, once,
+        // as people meet a partner's hand that waits (a gap of more than meet_distance: see the step)
+        const Vec3 gap = robot_hand.handover.translation() - object_c;
+        if (!met_ && grip_ && !robot_holds && robot_stopped && gap.norm() < p_.meet_distance && gap.norm() > 0.02) {
+          met_ = true;
+          reach_to_ += gap;
+        }
         // hold still (with sway); a pusher moves the object into the robot's hand
         Vec3 hold = reach_to_;
         const double sway = p_.sway;
@@ -379,6 +386,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         // offer it again somewhere else
         truth_.phase = HumanPhase::kReoffer;
         truth_.reoffers++;
+        met_ = false;
         const double lateral = rng_.chance(0.5) ? 0.12 : -0.12;
         truth_.planned_otp += lateral * body_.left() + Vec3(0, 0, 0.06);
         start_reach(t, truth_.planned_otp, 1.0);

@@ -27,7 +27,7 @@ SimRobot::SimRobot(const RobotModel& model, const Params& params, const VecX& in
     hs::hand_variable(model, f, side, &vars);
     if (vars.size() != 1)
       throw InputError({model.source()}, "expected one open/close joint in the hand below " +
-                                             (side == Side::kRight ? f.handover_right : f.handover_left));
+                                             handover_frame(f, side));
     hand_var_[static_cast<int>(side)] = vars.front();
     hand_max_[static_cast<int>(side)] = model.variable_limits(vars.front()).upper;
   }

@@ -1,6 +1,7 @@
 #include "hs/sim/world.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/model/chain.hpp"
 #include "hs/sim/detectors.hpp"
 
 #include <algorithm>
@@ -42,8 +43,8 @@ SimWorld::SimWorld(const RobotModel& model, const Params& params, const Scenario
       robot_(model, params, initial_state(model, params)),
       human_(params.sim.human, scenario, params.object.mass, rng_.fork("human")),
       camera_(params.sim.camera, rng_.fork("camera").next()),
-      hf_chain_{model.chain(params.model.frames.base, params.model.frames.handover_right),
-                model.chain(params.model.frames.base, params.model.frames.handover_left)},
+      hf_chain_{model.chain(params.model.frames.base, handover_frame(params.model.frames, Side::kRight)),
+                model.chain(params.model.frames.base, handover_frame(params.model.frames, Side::kLeft))},
       ft_chain_{model.chain(params.model.frames.base, params.model.frames.ft_right),
                 model.chain(params.model.frames.base, params.model.frames.ft_left)},
       camera_chain_(model.chain(params.model.frames.base, params.model.frames.camera_hands)) {

@@ -1,5 +1,7 @@
 #include "hs/stack/handover_stack.hpp"
 
+#include "hs/model/chain.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -22,8 +24,8 @@ HandoverStack::HandoverStack(const RobotModel& model, const Params& params, cons
       gaze_(model, params),
       gestures_(model, params, motion_.database()),
       behavior_(params.behavior),
-      hand_left_link_(model.require_link(params.model.frames.handover_left)),
-      hand_right_link_(model.require_link(params.model.frames.handover_right)) {
+      hand_left_link_(model.require_link(handover_frame(params.model.frames, Side::kLeft))),
+      hand_right_link_(model.require_link(handover_frame(params.model.frames, Side::kRight))) {
   // the torso's own joints (yaw, then pitch; the coupled hip joint mimics the pitch)
   const KinematicChain body = model.chain(params.model.frames.base, params.model.frames.torso_upper);
   for (int v : body.model_variables()) {
@@ -72,6 +74,8 @@ BehaviorInputs HandoverStack::behavior_inputs(Seconds now, bool carrying, bool r
   in.regrasp = regrasp;
   const RetreatPlan& plan = motion_.retreat();
   in.retreat_planned = plan.status == RetreatPlan::Status::kPlanned;
+  if (in.retreat_planned && !plan.trajectory.points.empty())
+    in.retreat_duration = plan.trajectory.points.back().time_from_start;
   in.retreat_safe_stop = behavior_.phase() == HandoverPhase::kRetreat && plan.status == RetreatPlan::Status::kSafeStop &&
                          !plan.reason.empty();
   in.retreat_reason = plan.reason;

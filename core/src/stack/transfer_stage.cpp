@@ -1,5 +1,6 @@
 #include "hs/stack/transfer_stage.hpp"
 
+#include "hs/model/chain.hpp"
 #include "hs/motion/reach.hpp"
 
 #include <string>
@@ -11,8 +12,8 @@ TransferStage::TransferStage(const RobotModel& model, const Params& params)
       params_(params),
       torso_link_(model.require_link(params.model.frames.torso_upper)) {
   for (Side side : {Side::kRight, Side::kLeft}) {
-    const std::string& frame = side == Side::kRight ? params.model.frames.handover_right : params.model.frames.handover_left;
-    const std::string& ft = side == Side::kRight ? params.model.frames.ft_right : params.model.frames.ft_left;
+    const std::string& frame = handover_frame(params.model.frames, side);
+    const std::string& ft = ft_frame(params.model.frames, side);
     Arm a{model.chain(params.model.frames.torso_upper, frame), model.require_link(frame),
           hand_variable(model, params.model.frames, side).value_or(-1), model.require_link(ft), 1.0,
           ForceTrigger(params.transfer.force, params.sim.robot.rate), LoadTrigger(params.transfer.load)};

@@ -337,6 +337,21 @@ TEST(Behavior, AGiveThatTimedOutRetreatsWatchingTheWristOnly) {
   EXPECT_FALSE(r.last.monitor);
 }
 
+TEST(Behavior, TheRetreatTimeoutCountsFromThePlannedEnd) {
+  // a long retreat (8 s planned) is not stuck before its planned end plus the timeout
+  Driver d;
+  drive_to(d, HandoverPhase::kRetreat);
+  d.in.retreat_planned = true;
+  d.in.retreat_duration = 8.0;
+  const Seconds entered = d.behavior.phase_since();
+  while (d.in.now - entered < 8.0 + d.params.retreat_timeout - 0.05) {
+    d.tick();
+    ASSERT_EQ(d.phase(), HandoverPhase::kRetreat) << "at " << d.in.now - entered << " s";
+  }
+  ASSERT_TRUE(d.until(HandoverPhase::kHeld, 0.2));
+  EXPECT_EQ(d.behavior.transitions().back().cause, TransitionCause::kTimeout);
+}
+
 TEST(Behavior, TurnsTheTorsoTowardsThePersonWithinItsLimits) {
   Driver d;
   d.in.person_distance = 2.0;

@@ -2,11 +2,7 @@
 // fixed person and seed, ends the way the task means it to — the object with the receiver, never
 // dropped, the robot back in idle after its retreat — and the operator's emergency stop holds the
 // arm and keeps the grasp in the middle of a handover.
-#include "../model/model_fixture.hpp"
-
-#include "hs/sim/scenario.hpp"
-#include "hs/sim/world.hpp"
-#include "hs/stack/handover_stack.hpp"
+#include "../stack_sim.hpp"
 
 #include <gtest/gtest.h>
 
@@ -44,27 +40,18 @@ struct TaskRun {
 TaskRun run(const std::string& task, PersonaChoice persona, std::uint64_t seed, Seconds until,
             const std::function<OperatorInput(Seconds, const HandoverStack&)>& hook = {},
             Params params = Params{}) {
-  const RobotModel& model = test::floka();
-  Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios" / task);
-  scenario.persona = persona;
-  params.behavior.initiative = behavior_initiative(scenario.initiative);
-  SimWorld world(model, params, scenario, seed);
-  HandoverStack stack(model, params, std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory);
+  test::StackSim sim(task, persona, seed, std::move(params));
+  const HandoverStack& stack = sim.stack;
   TaskRun r;
-  r.robot_gave = world.object().holder == ObjectHolder::kRobot;
-  while (world.now() < until) {
-    const SensorBatch b = world.advance(world.now() + 0.01);
-    std::optional<Iso3> carried;
-    if (world.object().holder == ObjectHolder::kRobot || world.object().holder == ObjectHolder::kBoth)
-      carried = world.object().pose;
-    const Commands c = stack.step(world.now(), b, carried, hook ? hook(world.now(), stack) : OperatorInput{});
-    if (!c.empty()) world.send(c);
-    r.dropped |= world.object().holder == ObjectHolder::kFalling || world.object().holder == ObjectHolder::kFloor;
+  r.robot_gave = sim.robot_holds();
+  while (sim.world.now() < until) {
+    sim.tick(hook ? hook(sim.world.now(), stack) : OperatorInput{});
+    r.dropped |= sim.dropped();
     const auto& ts = stack.behavior().transitions();
     if (!ts.empty() && ts.back().to == HandoverPhase::kIdle && ts.back().cause == TransitionCause::kAtReady) break;
   }
   r.transitions = stack.behavior().transitions();
-  r.holder = world.object().holder;
+  r.holder = sim.world.object().holder;
   r.regrasps = stack.behavior().regrasps();
   r.arm = stack.motion().arm();
   r.phase = stack.behavior().phase();
@@ -187,7 +174,8 @@ TEST(EmergencyStop, HoldsTheArmAndKeepsTheGrasp) {
     } else if (stopped_at && now < *stopped_at + 3.0) {
       // the arm holds: the controllers keep their setpoints; once the compliant joints caught up
       // with them (0.5 s) nothing moves any more
-      const KinematicChain arm = model.chain("torso_upper", "handover_frame_right");
+      const FrameNames frames;  // the default frame names
+      const KinematicChain arm = model.chain(frames.torso_upper, handover_frame(frames, Side::kRight));
       if (now < *stopped_at + 0.5) q_stop = q;
       else max_motion = std::max(max_motion, (arm.extract(q) - arm.extract(q_stop)).cwiseAbs().maxCoeff());
     } else if (stopped_at && now < *stopped_at + 3.02) {

@@ -100,6 +100,49 @@ TEST(SimHuman, ApproachStopsAtTheInterpersonalDistanceAndReachesTheOtp) {
   EXPECT_NEAR(mean, 1.16, 0.03);
 }
 
+// A giver holding the object out; the robot's hand comes out and stops `gap` short of it, towards
+// the robot: returns how far the object ends from that hand after `wait` seconds.
+double gap_after_waiting(double gap, double meet_distance, double wait) {
+  SimHumanParams p = Params{}.sim.human;
+  p.meet_distance = meet_distance;
+  const Scenario s = test::task(3);  // visual give: held out, no push
+  SimHuman h(p, s, 0.2, Rng(5));
+  HumanView view;
+  view.robot_torso = Vec3(0.438, 0, 0);
+  view.robot_face = Vec3(0.53, 0, 1.56);
+  for (auto& rh : view.robot_hands) rh.handover = make_pose(Vec3(0.4, -0.2, 0.6));
+  const double dt = 0.002;
+  double t = dt;
+  for (; t < 12.0 && !(h.truth().reach_end >= 0 && t > h.truth().reach_end + 0.2); t += dt) {
+    view.object = h.object_in_hand();
+    h.step(t, dt, view);
+  }
+  // the hand comes out (0.3 s at 0.5 m/s) and stops short of the object, on the robot's side
+  const Vec3 object = h.object_in_hand().translation();
+  const Vec3 towards_robot = Vec3(view.robot_torso.x() - object.x(), view.robot_torso.y() - object.y(), 0).normalized();
+  const Vec3 stop = object + gap * towards_robot;
+  for (const double until = t + 0.3; t < until; t += dt) {
+    view.robot_hands[0].velocity = Vec3(0.5, 0, 0);
+    view.object = h.object_in_hand();
+    h.step(t, dt, view);
+  }
+  view.robot_hands[0].handover = make_pose(stop);
+  view.robot_hands[0].velocity = Vec3::Zero();
+  for (const double until = t + wait; t < until; t += dt) {
+    view.object = h.object_in_hand();
+    h.step(t, dt, view);
+  }
+  return (h.object_in_hand().translation() - stop).norm();
+}
+
+TEST(SimHuman, AGiverBringsTheObjectIntoAHandThatStoppedShortOfIt) {
+  // people meet a partner's hand that waits (1 s) close by; not one that is far (they step in
+  // later: the step needs 2.5 s in the transfer)
+  EXPECT_LT(gap_after_waiting(0.08, 0.12, 1.5), 0.03);
+  EXPECT_GT(gap_after_waiting(0.08, 0.0, 1.5), 0.06) << "with meet_distance 0 the object stays";
+  EXPECT_GT(gap_after_waiting(0.2, 0.12, 1.5), 0.15) << "too far to meet";
+}
+
 TEST(SimHuman, PersonasReactLikeTheFirstStudy) {
   // reaction time = reaching for the object minus robot ready (Table 5.2), when the robot leads
   const Params p;

@@ -1,10 +1,6 @@
 // The transfer in the whole stack (with the behaviour) against the simulator: a person taking the object gets
 // it (no drop), and a closing that meets no object takes the regrasp path.
-#include "../model/model_fixture.hpp"
-
-#include "hs/sim/scenario.hpp"
-#include "hs/sim/world.hpp"
-#include "hs/stack/handover_stack.hpp"
+#include "../stack_sim.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,27 +16,17 @@ struct StackRun {
 
 StackRun run(const std::string& task, PersonaChoice persona, std::uint64_t seed, Seconds until,
              std::optional<BehaviorInitiative> initiative = std::nullopt) {
-  const RobotModel& model = test::floka();
-  Params params;
-  Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios" / task);
-  scenario.persona = persona;
-  params.behavior.initiative = initiative.value_or(behavior_initiative(scenario.initiative));
-  SimWorld world(model, params, scenario, seed);
-  HandoverStack stack(model, params, std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory);
+  test::StackSim sim(task, persona, seed, Params{}, initiative);
+  const HandoverStack& stack = sim.stack;
   StackRun r;
-  while (world.now() < until) {
-    const SensorBatch b = world.advance(world.now() + 0.01);
-    std::optional<Iso3> carried;
-    if (world.object().holder == ObjectHolder::kRobot || world.object().holder == ObjectHolder::kBoth)
-      carried = world.object().pose;
-    const Commands c = stack.step(world.now(), b, carried);
+  while (sim.world.now() < until) {
+    const Commands c = sim.tick();
     for (const auto& h : c.hands) (h.action == HandCommand::Action::kOpen ? r.opens : r.closes) += 1;
-    if (!c.empty()) world.send(c);
-    r.dropped |= world.object().holder == ObjectHolder::kFalling;
+    r.dropped |= sim.world.object().holder == ObjectHolder::kFalling;
   }
   r.triggers = stack.transfer().logic().triggers();
   r.regrasps = stack.transfer().logic().regrasps();
-  r.holder = world.object().holder;
+  r.holder = sim.world.object().holder;
   return r;
 }
 
@@ -56,25 +42,17 @@ TEST(TransferInTheStack, APersonTakingTheObjectGetsItWithoutADrop) {
 // stands with the hands down: the tracker works on the self-filtered cloud, so the visual trigger
 // never sees the robot's own hand near the handover frame.
 TEST(TransferInTheStack, TheVisualTriggerIgnoresTheRobotsOwnHand) {
-  const RobotModel& model = test::floka();
-  Params params;
-  params.behavior.initiative = BehaviorInitiative::kRobot;  // the robot reaches out first
   int checked = 0;
   for (const std::uint64_t seed : {4u, 7u, 9u, 11u, 13u}) {
-    Scenario scenario = load_scenario(std::filesystem::path(HS_SOURCE_DIR) / "config/scenarios/task02_random_take.yaml");
-    scenario.persona = PersonaChoice::kNaive;
-    SimWorld world(model, params, scenario, seed);
-    HandoverStack stack(model, params, std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory);
+    // the robot reaches out first
+    test::StackSim sim("task02_random_take.yaml", PersonaChoice::kNaive, seed, Params{}, BehaviorInitiative::kRobot);
+    const HandoverStack& stack = sim.stack;
     bool reached_out = false;
     int tracked_updates = 0;
-    while (world.now() < 12.0) {
-      const HumanTruth& truth = world.human().truth();
-      if (truth.reach_start >= 0 && world.now() > truth.reach_start) break;  // the person starts to reach
-      const SensorBatch b = world.advance(world.now() + 0.01);
-      std::optional<Iso3> carried;
-      if (world.object().holder == ObjectHolder::kRobot) carried = world.object().pose;
-      const Commands c = stack.step(world.now(), b, carried);
-      if (!c.empty()) world.send(c);
+    while (sim.world.now() < 12.0) {
+      const HumanTruth& truth = sim.world.human().truth();
+      if (truth.reach_start >= 0 && sim.world.now() > truth.reach_start) break;  // the person starts to reach
+      sim.tick();
       reached_out |= stack.motion().reach().active();
       if (stack.transfer().visual().distance()) ++tracked_updates;
     }

@@ -90,6 +90,7 @@ struct BehaviorInputs {
   std::optional<TransitionCause> trigger;
   bool released = false, verified = false, regrasp = false;
   bool retreat_planned = false, retreat_safe_stop = false, arm_at_ready = false;
+  Seconds retreat_duration = 0;  ///< of the planned retreat trajectory
   std::string retreat_reason;
   bool operator_start = false;
   bool emergency_stop = false, emergency_release = false;

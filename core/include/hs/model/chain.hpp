@@ -102,6 +102,14 @@ struct ChainEnds {
 std::optional<ChainEnds> named_chain(const FrameNames& frames, std::string_view name);
 inline constexpr std::string_view kChainNames[] = {"right_arm", "left_arm", "head"};
 
+/// The handover frame (arm chain tip) and the wrist F/T sensor frame of a side.
+inline const std::string& handover_frame(const FrameNames& frames, Side side) {
+  return side == Side::kRight ? frames.handover_right : frames.handover_left;
+}
+inline const std::string& ft_frame(const FrameNames& frames, Side side) {
+  return side == Side::kRight ? frames.ft_right : frames.ft_left;
+}
+
 /// The open/close variable of a hand: the moving joints below the link that side's handover frame
 /// is mounted on (the others mimic it). Nothing when there is none; all of them in `all`.
 std::optional<int> hand_variable(const RobotModel& model, const FrameNames& frames, Side side,

@@ -19,7 +19,7 @@ struct BehaviorParams {
   double reach_timeout = 20.0;         // [s] Base Reach + Adapt without a transfer: give up, retreat
   double transfer_timeout = 8.0;       // [s] a transfer that neither releases nor verifies: retreat
   int max_regrasps = 5;                // transfers that met no object before the robot gives up
-  double retreat_timeout = 10.0;       // [s] a retreat that does not arrive: hold (stuck)
+  double retreat_timeout = 5.0;        // [s] a retreat not arrived this long after its planned end: hold (stuck)
   double ready_tolerance = 0.05;       // [rad] the arm is back when every joint is this close to ready
   double torso_yaw_limit = 0.75;       // [rad] torso turn towards the person (thesis: j0 +-0.75 rad)
   double torso_pitch_min = -0.1;       // [rad] torso tilt by face height (thesis: j1 -0.1 .. 0.07 rad)
@@ -47,7 +47,7 @@ struct BehaviorParams {
     v(s.max_regrasps, {.name = "max_regrasps", .min = 0, .max = 100, .live = true,
                        .doc = "empty closings before the robot gives up and retreats"});
     v(s.retreat_timeout, {.name = "retreat_timeout", .unit = "s", .min = 1, .max = 120, .live = true,
-                          .doc = "a retreat that does not arrive: hold (stuck)"});
+                          .doc = "a retreat not arrived this long after its planned end: hold (stuck)"});
     v(s.ready_tolerance, {.name = "ready_tolerance", .unit = "rad", .min = 0.001, .max = 0.5, .live = true,
                           .doc = "every arm joint this close to the ready pose: retreat done"});
     v(s.torso_yaw_limit, {.name = "torso_yaw_limit", .unit = "rad", .min = 0, .max = 2, .live = true,

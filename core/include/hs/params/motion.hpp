@@ -100,7 +100,7 @@ struct RetreatParams {
   double planning_time = 1.0;      // [s] OMPL's budget per attempt
   int attempts = 3;                // planning attempts before a safe stop
   double resolution = 0.02;        // [rad] joint-space step of the motion validity checks
-  double speed = 0.4;              // [rad/s] joint speed of the retreat (never above the URDF limit)
+  double speed = 0.55;             // [rad/s] joint speed of the retreat (never above the URDF limit)
   double escape_radius = 0.25;     // [rad] how far the escape may move a joint from the start
   double ready_tolerance = 0.01;   // [rad] already in the ready pose when every joint is this close
 

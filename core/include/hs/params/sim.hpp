@@ -187,6 +187,7 @@ struct SimHumanParams {
   double retug_max_factor = 2.0;      // [1]   at most this times the first force
   double sway = 0.003;                // [m] physiological hand sway while holding still
   double patience = 20.0;             // [s] a person gives up after waiting this long
+  double meet_distance = 0.12;        // [m] a giver brings the object into a stopped robot hand this close
   double retract_duration = 0.9;      // [s]
   double mix_naive = 0.5;             // [1] persona weights of a "mix"
   double mix_semi = 0.3;
@@ -241,6 +242,8 @@ struct SimHumanParams {
     v(s.retug_max_factor, {.name = "retug_max_factor", .unit = "1", .min = 1, .max = 5,
                            .doc = "repetitions at most this times the first force"});
     v(s.sway, {.name = "sway", .unit = "m", .min = 0, .max = 0.05, .doc = "hand sway while holding still"});
+    v(s.meet_distance, {.name = "meet_distance", .unit = "m", .min = 0, .max = 0.5,
+                        .doc = "a giver moves the object into a robot hand that stopped this close to it (0: never)"});
     v(s.patience, {.name = "patience", .unit = "s", .min = 1, .max = 600, .doc = "a person gives up after waiting this long"});
     v(s.retract_duration, {.name = "retract_duration", .unit = "s", .min = 0.2, .max = 5, .doc = "hand retraction time"});
     v(s.mix_naive, {.name = "mix_naive", .unit = "1", .min = 0, .max = 1, .doc = "weight of naive persons in a mix"});

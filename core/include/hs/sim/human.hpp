@@ -156,6 +156,7 @@ class SimHuman {
   HumanView last_view_;
   bool withdrew_ = false;
   bool stepped_ = false;  ///< stepped closer once because the robot's hand stayed out of reach
+  bool met_ = false;      ///< brought the object into the robot's stopped hand once
   double withdraw_wait_ = 1.2;  // [s] pause before offering again
 };
 
