@@ -19,10 +19,13 @@ add_executable(handover-studio
   cmd_evaluate.cpp
   progress.cpp
   cmd_serve.cpp
+  cmd_bench_mqtt.cpp
+  cmd_anchor.cpp
 )
 find_package(glfw3 REQUIRED)
+find_package(PahoMqttCpp REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-target_link_libraries(handover-studio PRIVATE hs::core hs::viz hs::mr hs_bench_cases CLI11::CLI11 spdlog::spdlog glfw
+target_link_libraries(handover-studio PRIVATE hs::core hs::viz hs::mr hs_bench_cases PahoMqttCpp::paho-mqttpp3 nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog glfw
                                               PkgConfig::IMGUI Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(handover-studio PRIVATE HS_DEFAULT_ASSET_ROOT="${PROJECT_SOURCE_DIR}")
 hs_warnings(handover-studio)

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "live_session.hpp"
 
+#include "hs/mr/anchor.hpp"
 #include "hs/mr/bridge.hpp"
 #include "hs/mr/http_server.hpp"
 #include "hs/mr/settings.hpp"
@@ -80,7 +81,17 @@ int serve(const Context& ctx, const ServeArgs& args) {
   }
   bridge.set_source("sim:" + scenario.name);
   bridge.set_description(description);
-  bridge.set_anchor(mr::manual_anchor(settings));
+  // the anchor: a stored one (anchor detect / set) if named, else the hand-entered one of the config
+  mr::Anchor anchor = mr::manual_anchor(settings);
+  const std::filesystem::path anchor_file =
+      !args.anchor_file.empty() ? args.anchor_file
+                                : settings.anchor.file.empty() ? std::filesystem::path() : ctx.resolve(settings.anchor.file);
+  if (!anchor_file.empty()) {
+    anchor = mr::to_anchor(mr::load_anchor_file(anchor_file));
+    std::printf("serve: anchor (%s) from %s\n", std::string(mr::kAnchorSourceNames[static_cast<int>(anchor.source)]).c_str(),
+                anchor_file.string().c_str());
+  }
+  bridge.set_anchor(anchor);
   bridge.set_params(params, revision, 0, table_url);
   bridge.start();
 

@@ -123,8 +123,40 @@ struct ServeArgs {
   std::optional<std::uint64_t> seed;
   std::filesystem::path mqtt_config = "config/mqtt/client.yaml";
   std::optional<int> http_port;  ///< overrides http.port of the config (0: any free port)
+  std::filesystem::path anchor_file;  ///< a stored anchor to publish (overrides anchor.file of the config)
 };
 int serve(const Context& ctx, const ServeArgs& args);
+
+// anchor: the robot's world frame in a headset's world frame, from a marker or by hand
+struct AnchorArgs {
+  std::string action;                  ///< detect | check | show | set
+  std::filesystem::path image;         ///< detect, check: the headset camera image
+  std::filesystem::path camera = "config/mqtt/headset_camera.yaml";  ///< intrinsics
+  std::filesystem::path marker = "config/mqtt/anchor_marker.yaml";   ///< dictionary, id, size, link, offset
+  std::string camera_pose = "0,0,0,0,0,0,1";  ///< the camera in the headset frame: x,y,z,qx,qy,qz,qw
+  std::string q;                       ///< joint values (model order); empty: the zero state
+  std::string base = "0,0,0,0";        ///< base_link in the robot's world: x,y,z,yaw
+  std::filesystem::path anchor = "anchor.yaml";  ///< check, show: the stored anchor
+  std::filesystem::path out = "anchor.yaml";     ///< detect, set: where it is stored
+  std::string position = "0,0,0", rpy = "0,0,0";  ///< set: the world in the headset frame
+  double tolerance = 0.01;             ///< check [m]
+  double tolerance_deg = 1.0;          ///< check [deg]
+};
+int anchor(const Context& ctx, const AnchorArgs& args);
+
+// bench-mqtt: Scene -> subscriber latency and bytes per client over MQTT and WebSockets, against raw
+// Paho and mosquitto_pub/sub references of the same message sizes, on a private broker
+struct BenchMqttArgs {
+  double seconds = 4;                 ///< streamed per case (10 cases by default)
+  std::string subscribers = "1,10";   ///< subscriber counts
+  std::filesystem::path out = "out/bench-mqtt";
+  std::filesystem::path scenario = "config/scenarios/task01_random_give.yaml";
+  std::optional<std::uint64_t> seed;
+  std::filesystem::path mqtt_config = "config/mqtt/client.yaml";  ///< rates and cloud settings
+  std::string mosquitto = "/usr/sbin/mosquitto";
+  bool no_mosquitto_clients = false;  ///< skip the mosquitto_pub/sub reference
+};
+int bench_mqtt(const Context& ctx, const BenchMqttArgs& args);
 
 // bench: Google Benchmark over the registered cases, with a ratio table against the references
 int bench(const Context& ctx, const std::vector<std::string>& benchmark_args);

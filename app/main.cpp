@@ -185,6 +185,8 @@ int main(int argc, char** argv) {
   auto* o_serve_seed = serve_cmd->add_option("--seed", serve_seed, "first random seed (default: the scenario's)");
   serve_cmd->add_option("--mqtt-config", serve_config, "connection settings: user, password file/variable, TLS, HTTP")
       ->capture_default_str();
+  std::string serve_anchor;
+  serve_cmd->add_option("--anchor", serve_anchor, "a stored anchor (anchor detect / set) published retained");
   auto* o_serve_http = serve_cmd->add_option("--http-port", serve_http_port, "HTTP asset port (0: any free port)")
                            ->check(CLI::Range(0, 65535));
 
@@ -193,6 +195,56 @@ int main(int argc, char** argv) {
   bench->allow_extras();
   bench->prefix_command();
   bench->fallthrough(false);
+
+  // anchor
+  auto* anc = cli.add_subcommand("anchor", "the robot's world frame in a headset's world frame: measure it from a marker, "
+                                           "re-check it, show it, set it by hand (docs/mr_protocol.md, Anchoring)");
+  anc->require_subcommand(1);
+  AnchorArgs anc_args;
+  std::string anc_image, anc_camera = anc_args.camera.string(), anc_marker = anc_args.marker.string(),
+              anc_anchor = anc_args.anchor.string(), anc_out = anc_args.out.string();
+  auto add_view = [&](CLI::App* c) {
+    c->add_option("--image", anc_image, "headset camera image (PNG, JPEG)")->required();
+    c->add_option("--camera", anc_camera, "camera intrinsics YAML")->capture_default_str();
+    c->add_option("--marker", anc_marker, "marker YAML: dictionary, id, size, link, pose in the link")->capture_default_str();
+    c->add_option("--camera-pose", anc_args.camera_pose, "the camera in the headset frame when the image was taken: "
+                                                         "x,y,z,qx,qy,qz,qw")->capture_default_str();
+    c->add_option("--q", anc_args.q, "the robot's joint values (order of `model info`; default: zero)");
+    c->add_option("--base", anc_args.base, "base_link in the robot's world: x,y,z,yaw")->capture_default_str();
+  };
+  auto* anc_detect = anc->add_subcommand("detect", "measure the anchor from one image of the marker and store it");
+  add_view(anc_detect);
+  anc_detect->add_option("--out", anc_out, "anchor YAML written")->capture_default_str();
+  auto* anc_check = anc->add_subcommand("check", "the error of a stored anchor against a new image (exit 1 beyond the tolerance)");
+  add_view(anc_check);
+  anc_check->add_option("--anchor", anc_anchor, "stored anchor YAML")->capture_default_str();
+  anc_check->add_option("--tolerance", anc_args.tolerance, "position tolerance at the marker [m]")->capture_default_str();
+  anc_check->add_option("--tolerance-deg", anc_args.tolerance_deg, "angle tolerance [deg]")->capture_default_str();
+  auto* anc_show = anc->add_subcommand("show", "print a stored anchor and the retained message serve publishes");
+  anc_show->add_option("--anchor", anc_anchor, "stored anchor YAML")->capture_default_str();
+  auto* anc_set = anc->add_subcommand("set", "store an anchor entered by hand");
+  anc_set->add_option("--position", anc_args.position, "the robot's world origin in the headset frame: x,y,z [m]")->required();
+  anc_set->add_option("--rpy", anc_args.rpy, "its orientation: roll,pitch,yaw [rad]")->capture_default_str();
+  anc_set->add_option("--out", anc_out, "anchor YAML written")->capture_default_str();
+
+  // bench-mqtt
+  auto* bmq = cli.add_subcommand("bench-mqtt", "MQTT latency Scene -> decoded subscriber (p50/p99) and bytes/s per client, "
+                                               "1 and 10 subscribers, native MQTT and WebSockets, against raw Paho and "
+                                               "mosquitto_pub/sub of the same sizes, on a private broker");
+  BenchMqttArgs bmq_args;
+  std::string bmq_out = bmq_args.out.string(), bmq_scenario = bmq_args.scenario.string(),
+              bmq_config = bmq_args.mqtt_config.string();
+  std::uint64_t bmq_seed = 0;
+  bmq->add_option("--seconds", bmq_args.seconds, "streamed seconds per case (10 cases)")->check(CLI::Range(0.5, 3600.0))
+      ->capture_default_str();
+  bmq->add_option("--subscribers", bmq_args.subscribers, "subscriber counts")->capture_default_str();
+  bmq->add_option("--out", bmq_out, "output folder (summary.json, latency.png)")->capture_default_str();
+  bmq->add_option("--scenario", bmq_scenario, "scenario YAML whose Scenes are streamed")->capture_default_str();
+  auto* o_bmq_seed = bmq->add_option("--seed", bmq_seed, "random seed (default: the scenario's)");
+  bmq->add_option("--mqtt-config", bmq_config, "the studio's connection settings (rates, cloud options)")
+      ->capture_default_str();
+  bmq->add_option("--mosquitto", bmq_args.mosquitto, "the broker executable")->capture_default_str();
+  bmq->add_flag("--no-mosquitto-clients", bmq_args.no_mosquitto_clients, "skip the mosquitto_pub/sub reference");
 
   try {
     cli.parse(argc, argv);
@@ -280,7 +332,25 @@ int main(int argc, char** argv) {
       if (*o_serve_duration) serve_args.duration = serve_duration;
       if (*o_serve_seed) serve_args.seed = serve_seed;
       if (*o_serve_http) serve_args.http_port = serve_http_port;
+      serve_args.anchor_file = serve_anchor;
       return serve(ctx, serve_args);
+    }
+    if (*anc) {
+      for (auto* sub : {anc_detect, anc_check, anc_show, anc_set})
+        if (*sub) anc_args.action = sub->get_name();
+      anc_args.image = anc_image;
+      anc_args.camera = anc_camera;
+      anc_args.marker = anc_marker;
+      anc_args.anchor = anc_anchor;
+      anc_args.out = anc_out;
+      return anchor(ctx, anc_args);
+    }
+    if (*bmq) {
+      bmq_args.out = bmq_out;
+      bmq_args.scenario = bmq_scenario;
+      bmq_args.mqtt_config = bmq_config;
+      if (*o_bmq_seed) bmq_args.seed = bmq_seed;
+      return bench_mqtt(ctx, bmq_args);
     }
     if (*bench) return hs::bench::run(ctx.asset_root, bench->remaining());
   } catch (const hs::InputError& e) {

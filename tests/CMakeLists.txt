@@ -164,3 +164,10 @@ if(NODE_EXE)
 else()
   message(WARNING "node not found: the web client tests are not run (apt install nodejs npm)")
 endif()
+
+# mr_bridge/ anchoring: synthetic headset camera images of an ArUco marker on the robot (OpenCV's
+# aruco module draws and detects it), the recovered anchor, its file, the re-check, bad input.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs aruco)
+hs_test_suite(hs_mr_anchor_tests LIBS hs::mr SOURCES unit/mr/anchor_test.cpp)
+target_link_libraries(hs_mr_anchor_tests PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_aruco)
+target_include_directories(hs_mr_anchor_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

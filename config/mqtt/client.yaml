@@ -34,6 +34,7 @@ http:
   web_client: mr_bridge/web_client   # the reference headset client, served at /client/ (empty: off)
   ws_url: ""          # the broker's WebSockets URL the client link names; empty: ws://HOST:9001
 anchor:
+  file: ""            # a stored anchor (handover-studio anchor detect / set); wins over the manual one
   manual: false       # true: publish the pose below as the anchor (robot world in the headset frame)
   position: [0, 0, 0]
   rpy: [0, 0, 0]

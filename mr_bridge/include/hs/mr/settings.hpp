@@ -62,14 +62,17 @@ struct RateSettings {
   }
 };
 
-/// An anchor entered by hand: the robot's world frame in the headset's world frame.
+/// The anchor `serve` publishes: a stored one (`handover-studio anchor detect` / `set`), else one
+/// entered here by hand: the robot's world frame in the headset's world frame.
 struct AnchorSettings {
+  std::string file;              // a stored anchor (relative: to the asset root); wins over manual
   bool manual = false;
   Vec3 position = Vec3::Zero();  // [m]
   Vec3 rpy = Vec3::Zero();       // [rad] roll, pitch, yaw
 
   template <class S, class V>
   static void fields(S& s, V& v) {
+    v(s.file, {.name = "file", .doc = "a stored anchor file (anchor detect / set); empty: the manual one below"});
     v(s.manual, {.name = "manual", .doc = "publish the anchor below (else: unset)"});
     v(s.position, {.name = "position", .unit = "m", .min = -1000, .max = 1000, .doc = "world origin in the headset frame"});
     v(s.rpy, {.name = "rpy", .unit = "rad", .min = -7, .max = 7, .doc = "world orientation in the headset frame"});
