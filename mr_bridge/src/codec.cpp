@@ -559,15 +559,26 @@ Incoming IncomingValidator::decode(const std::string& topic, std::string_view pa
   return reject("the studio accepts nothing on this topic");
 }
 
+namespace {
+
+/// The header of an operator's request: its time `t` (required) and optional `id` (at most 64
+/// characters, echoed in the acknowledgement).
+std::string request_id(const Reader& r, const json& j) {
+  r.number(r.at(j, "t"), "t");
+  const auto id = j.find("id");
+  if (id == j.end()) return {};
+  std::string s = r.string(*id, "id");
+  if (s.size() > 64) r.fail("'id' longer than 64 characters");
+  return s;
+}
+
+}  // namespace
+
 Incoming IncomingValidator::decode_params(const std::string& topic, std::string_view payload) {
   const json j = parse_object(payload, topic);
   const Reader r{topic};
-  r.number(r.at(j, "t"), "t");
   ParamEdit edit;
-  if (const auto id = j.find("id"); id != j.end()) {
-    edit.id = r.string(*id, "id");
-    if (edit.id.size() > 64) r.fail("'id' longer than 64 characters");
-  }
+  edit.id = request_id(r, j);
   const json& set = r.at(j, "set");
   if (!set.is_object() || set.empty()) r.fail("'set' must be a non-empty object of name: value");
   if (static_cast<int>(set.size()) > limits_.params_entries)
@@ -619,12 +630,8 @@ Incoming IncomingValidator::decode_params(const std::string& topic, std::string_
 Incoming IncomingValidator::decode_command(const std::string& topic, std::string_view payload) {
   const json j = parse_object(payload, topic);
   const Reader r{topic};
-  r.number(r.at(j, "t"), "t");
   OperatorCommand c;
-  if (const auto id = j.find("id"); id != j.end()) {
-    c.id = r.string(*id, "id");
-    if (c.id.size() > 64) r.fail("'id' longer than 64 characters");
-  }
+  c.id = request_id(r, j);
   c.kind = static_cast<CommandKind>(r.name_index(r.at(j, "cmd"), "cmd", kCommandNames));
   return c;
 }

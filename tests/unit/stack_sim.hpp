@@ -18,8 +18,8 @@ struct StackSim {
   /// `task`: a file of config/scenarios; the initiative is the task's unless `initiative` is given.
   StackSim(const std::string& task, PersonaChoice persona, std::uint64_t seed, Params p = {},
            std::optional<BehaviorInitiative> initiative = std::nullopt)
-      : params(with_initiative(std::move(p), scenario_of(task, persona), initiative)),
-        scenario(scenario_of(task, persona)),
+      : scenario(scenario_of(task, persona)),
+        params(with_initiative(std::move(p), scenario, initiative)),
         world(floka(), params, scenario, seed),
         stack(floka(), params, std::filesystem::path(HS_SOURCE_DIR) / params.motion.bt.directory) {}
   StackSim(const StackSim&) = delete;
@@ -41,8 +41,8 @@ struct StackSim {
     return world.object().holder == ObjectHolder::kFalling || world.object().holder == ObjectHolder::kFloor;
   }
 
+  Scenario scenario;  // (before params: the initiative comes from it)
   Params params;
-  Scenario scenario;
   SimWorld world;
   HandoverStack stack;
 
