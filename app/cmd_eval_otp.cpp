@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "eval_common.hpp"
 #include "progress.hpp"
+#include "session.hpp"
 
 #include "hs/sim/world.hpp"
 #include "hs/stack/prediction_stage.hpp"
@@ -31,6 +32,10 @@ constexpr OtpMethod kMethodOrder[kMethods] = {OtpMethod::kIntegrated, OtpMethod:
 constexpr const char* kMethodLabel[kMethods] = {"integrated OTP", "current hand", "constant velocity"};
 constexpr const char* kMethodPrefix[kMethods] = {"", "current_", "constvel_"};
 const Vec3 kCoarseHalf(0.10, 0.175, 0.175), kFineHalf(0.05, 0.05, 0.05);  // distance, offset, height
+// The tracker at the reach start further than this from the person's hand: it was initialised on
+// something else (a shoulder, the other hand), and the reach is left out like the thesis's runs whose
+// tracking initialisation failed. eval-tracking scores the tracker itself.
+constexpr double kInitTolerance = 0.15;  // [m]
 constexpr double kShares[] = {0.25, 0.5, 0.75};
 constexpr int kCurveBins = 21;  // normalised time 0, 0.05, .., 1
 
@@ -41,10 +46,13 @@ struct Step {
   OtpStage stage = OtpStage::kNone;
   std::optional<Vec3> static_otp, dynamic_otp;
   Vec3 hand = Vec3::Zero();  ///< tracked
+  std::optional<Seconds> onset, t_end;  ///< the integrated predictor's reach start and end
+  std::optional<Vec3> truth;            ///< the person's true hand centre at the capture
 };
 
 struct ReachRecord {
   Trial trial;
+  bool person_gives = false;    ///< the person held the object at the start (else the robot)
   bool reached = false;         ///< the person reached at all
   std::string excluded;         ///< why the reach is not scored ("" when it is)
   Seconds t0 = 0, tf = 0;       ///< true start and end of the reach
@@ -73,32 +81,56 @@ std::optional<Vec3> at_time(const std::vector<Step>& steps, int m, Seconds t) {
   return out;
 }
 
-ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial& trial) {
+ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial& trial, const EvalOtpOptions& opt,
+                      const std::filesystem::path& bt_directory) {
   ReachRecord rec;
   rec.trial = trial;
-  SimWorld world(model, params, trial.scenario, trial.seed);
-  PerceptionStage perception(model, params);
+  // the robot: the whole stack (its behaviour reaches for the integrated OTP), or the scripted arm
+  // with a perception stage of its own
+  std::optional<Session> session;
+  std::optional<SimWorld> own_world;
+  std::optional<PerceptionStage> own_perception;
+  if (opt.robot == EvalOtpRobot::kStack) {
+    session.emplace(model, params, trial.scenario, trial.seed, bt_directory);
+  } else {
+    own_world.emplace(model, params, trial.scenario, trial.seed);
+    own_perception.emplace(model, params);
+  }
+  const SimWorld& world = session ? session->world() : *own_world;
+  const PerceptionStage& perception = session ? session->perception() : *own_perception;
+  rec.person_gives = world.object().holder == ObjectHolder::kHuman;
+  // the predictors scored; with the stack the integrated one is the stack's own (what the robot acts on)
   std::vector<PredictionStage> predictors;
   for (OtpMethod m : kMethodOrder) predictors.emplace_back(model, params, m);
+  const auto history = [&](int m) -> const std::vector<OtpPrediction>& {
+    return m == 0 && session ? session->prediction().history() : predictors[static_cast<std::size_t>(m)].history();
+  };
   std::array<std::size_t, kMethods> seen{};
   bool commanded = false;
   const double end = std::min(trial.scenario.duration, 14.0);
   while (world.now() < end) {
-    const SensorBatch b = world.advance(world.now() + 0.01);
-    std::optional<Iso3> carried;
-    const auto holder = world.object().holder;
-    if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = world.object().pose;
-    perception.consume(b, world.now(), carried);
-    for (auto& p : predictors) p.consume(b, perception);
-    const HumanTruth& truth = world.human().truth();
-    if (!commanded && truth.reach_start >= 0) {
-      Commands c;
-      c.trajectories.push_back(present_arm());
-      world.send(c);
-      commanded = true;
+    SensorBatch scripted_batch;
+    const SensorBatch* b = nullptr;
+    if (session) {
+      b = &session->tick();
+    } else {
+      scripted_batch = own_world->advance(own_world->now() + 0.01);
+      b = &scripted_batch;
+      std::optional<Iso3> carried;
+      const auto holder = own_world->object().holder;
+      if (holder == ObjectHolder::kRobot || holder == ObjectHolder::kBoth) carried = own_world->object().pose;
+      own_perception->consume(*b, own_world->now(), carried);
+      if (!commanded && own_world->human().truth().reach_start >= 0) {
+        Commands c;
+        c.trajectories.push_back(present_arm());
+        own_world->send(c);
+        commanded = true;
+      }
     }
+    for (int m = session ? 1 : 0; m < kMethods; ++m) predictors[static_cast<std::size_t>(m)].consume(*b, perception);
+    const HumanTruth& truth = world.human().truth();
     // the predictions made this tick, one step per tracked frame (all three saw the same frames)
-    const auto& h0 = predictors[0].history();
+    const auto& h0 = history(0);
     if (h0.size() < seen[0]) seen = {};  // a new handover began
     for (std::size_t i = seen[0]; i < h0.size(); ++i) {
       Step s;
@@ -107,20 +139,22 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
       s.static_otp = h0[i].static_otp;
       s.dynamic_otp = h0[i].dynamic_otp;
       for (int m = 0; m < kMethods; ++m) {
-        const auto& h = predictors[static_cast<std::size_t>(m)].history();
+        const auto& h = history(m);
         if (i < h.size()) s.otp[static_cast<std::size_t>(m)] = h[i].best();
       }
       s.hand = h0[i].hand;
+      s.onset = h0[i].onset_time;
+      s.t_end = h0[i].t_end;
       rec.steps.push_back(s);
       if (h0[i].onset_time && !rec.onset) rec.onset = h0[i].onset_time;
       if (h0[i].t_end) rec.predicted_end = h0[i].t_end;
     }
-    for (int m = 0; m < kMethods; ++m) seen[static_cast<std::size_t>(m)] = predictors[static_cast<std::size_t>(m)].history().size();
+    for (int m = 0; m < kMethods; ++m) seen[static_cast<std::size_t>(m)] = history(m).size();
     if (truth.reach_end >= 0 && world.now() > truth.reach_end + 0.3) break;
     if (truth.phase == HumanPhase::kDone) break;
   }
+  rec.receiver = session ? session->prediction().receiver() : predictors[0].receiver();
   const HumanTruth& truth = world.human().truth();
-  rec.receiver = predictors[0].receiver();
   if (truth.reach_start < 0 || truth.reach_end < 0) {
     rec.excluded = "no complete reach";
     return rec;
@@ -137,6 +171,13 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
       rec.final_otp = f.hand_centre[static_cast<std::size_t>(hand)];
     }
   for (Step& s : rec.steps) s.tau = (s.t - rec.t0) / (rec.tf - rec.t0);
+  // the true hand at each tracked frame's capture (frame truths are in capture order)
+  const auto& frames = world.frame_truth();
+  for (Step& s : rec.steps) {
+    const auto it = std::lower_bound(frames.begin(), frames.end(), s.t - 1e-6,
+                                     [](const FrameTruth& f, Seconds t) { return f.stamp < t; });
+    if (it != frames.end() && std::abs(it->stamp - s.t) < 1e-3) s.truth = it->hand_centre[static_cast<std::size_t>(hand)];
+  }
   // scored when the tracker followed the hand through every quarter of the reach
   std::array<int, 4> quarter{};
   for (const Step& s : rec.steps)
@@ -144,6 +185,15 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
   for (int q = 0; q < 4; ++q)
     if (quarter[static_cast<std::size_t>(q)] == 0) rec.excluded = "hand not tracked in quarter " + std::to_string(q + 1) + " of the reach";
   if (!rec.excluded.empty()) return rec;
+  // tracking initialised on the hand: the newest frame at the reach start (or the first after it)
+  const Step* first = nullptr;
+  for (const Step& s : rec.steps)
+    if (s.tau <= 0 || !first) first = &s;
+    else break;
+  if (first && first->truth && (first->hand - *first->truth).norm() > kInitTolerance) {
+    rec.excluded = "tracking initialisation failed (the tracker was not on the hand at the reach start)";
+    return rec;
+  }
 
   for (int m = 0; m < kMethods; ++m) {
     const auto mi = static_cast<std::size_t>(m);
@@ -188,18 +238,16 @@ std::vector<double> finite(const std::vector<double>& v) {
 
 }  // namespace
 
-int eval_otp(const Context& ctx, const EvalArgs& args) {
+int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& options) {
   const std::vector<Trial> trials = trial_matrix(ctx, args);
   prepare_out(args.out);
   const RobotModel model = load_robot(ctx);
+  const auto bt_directory = ctx.resolve(ctx.params.motion.bt.directory);
 
-  std::vector<ReachRecord> records;
-  Progress progress("eval-otp", static_cast<double>(trials.size()));
-  for (std::size_t i = 0; i < trials.size(); ++i) {
-    records.push_back(run_trial(model, ctx.params, trials[i]));
-    progress.update(static_cast<double>(i + 1), trials[i].scenario.name);
-  }
-  progress.finish();
+  std::vector<ReachRecord> records(trials.size());
+  run_parallel(trials.size(), options.threads, "eval-otp", [&]() {
+    return [&](std::size_t k) { records[k] = run_trial(model, ctx.params, trials[k], options, bt_directory); };
+  });
 
   // ---- figures -------------------------------------------------------------------------------
   std::vector<const ReachRecord*> scored;
@@ -244,6 +292,34 @@ int eval_otp(const Context& ctx, const EvalArgs& args) {
     summary["end_time_error_median_s"] = end_err.empty() ? std::nan("") : median(end_err);
   }
   summary["excluded"] = excluded;
+  summary["robot"] = options.robot == EvalOtpRobot::kStack ? "stack" : "scripted";
+  // the person gives (the robot receives: the person's reach is theirs alone) and the person takes
+  // (they reach for the object in the robot's hand, which follows the integrated OTP with the stack)
+  for (const bool gives : {true, false}) {
+    nlohmann::json d;
+    int count = 0;
+    std::array<int, kMethods> c{}, f{};
+    std::array<std::vector<double>, kMethods> e50;
+    for (const ReachRecord* r : scored) {
+      if (r->person_gives != gives) continue;
+      ++count;
+      for (std::size_t m = 0; m < kMethods; ++m) {
+        c[m] += r->coarse[m];
+        f[m] += r->fine[m];
+        e50[m].push_back(r->error[m][1]);
+      }
+    }
+    d["reaches"] = count;
+    for (int m = 0; m < kMethods; ++m) {
+      const auto mi = static_cast<std::size_t>(m);
+      const std::string pre = kMethodPrefix[m];
+      d[pre + "coarse_box_count"] = c[mi];
+      d[pre + "fine_box_count_at_75"] = f[mi];
+      const auto e = finite(e50[mi]);
+      d[pre + "error_m_at_50"] = e.empty() ? std::nan("") : median(e);
+    }
+    summary[gives ? "person_gives" : "person_takes"] = d;
+  }
   summary["thesis"] = {{"reaches", 19}, {"coarse_box_fraction", 17.0 / 19}, {"fine_box_fraction_at_75", 11.0 / 19}};
   write_json(args.out / "summary.json", summary);
 
@@ -272,7 +348,7 @@ int eval_otp(const Context& ctx, const EvalArgs& args) {
 
   {
     std::ofstream f(args.out / "steps.csv");
-    f << "trial,t,tau,stage,hand_x,hand_y,hand_z,static_x,static_y,static_z,dynamic_x,dynamic_y,dynamic_z";
+    f << "trial,t,tau,onset,t_end,stage,true_x,true_y,true_z,hand_x,hand_y,hand_z,static_x,static_y,static_z,dynamic_x,dynamic_y,dynamic_z";
     for (int m = 0; m < kMethods; ++m) f << ',' << kMethodPrefix[m] << "otp_x," << kMethodPrefix[m] << "otp_y," << kMethodPrefix[m] << "otp_z";
     f << '\n';
     const auto put = [&](const std::optional<Vec3>& p) {
@@ -281,7 +357,9 @@ int eval_otp(const Context& ctx, const EvalArgs& args) {
     };
     for (std::size_t i = 0; i < records.size(); ++i)
       for (const Step& st : records[i].steps) {
-        f << i << ',' << st.t << ',' << st.tau << ',' << kOtpStageNames[static_cast<int>(st.stage)];
+        f << i << ',' << st.t << ',' << st.tau << ',' << (st.onset ? std::to_string(*st.onset) : "") << ','
+          << (st.t_end ? std::to_string(*st.t_end) : "") << ',' << kOtpStageNames[static_cast<int>(st.stage)];
+        put(st.truth);
         put(st.hand);
         put(st.static_otp);
         put(st.dynamic_otp);
@@ -387,6 +465,13 @@ int eval_otp(const Context& ctx, const EvalArgs& args) {
     std::printf("  %-18s %3d/%-4zu %5d/%-4zu %8.3fm %8.3fm %8.3fm\n", kMethodLabel[m], coarse[static_cast<std::size_t>(m)],
                 scored.size(), fine[static_cast<std::size_t>(m)], scored.size(), summary[pre + "error_m_at_25"].get<double>(),
                 summary[pre + "error_m_at_50"].get<double>(), summary[pre + "error_m_at_75"].get<double>());
+  }
+  for (const char* key : {"person_gives", "person_takes"}) {
+    const auto& d = summary[key];
+    std::printf("  %-13s %3d reaches: coarse %d / %d / %d, fine@75%% %d / %d / %d (integrated / current / constvel)\n", key,
+                d["reaches"].get<int>(), d["coarse_box_count"].get<int>(), d["current_coarse_box_count"].get<int>(),
+                d["constvel_coarse_box_count"].get<int>(), d["fine_box_count_at_75"].get<int>(),
+                d["current_fine_box_count_at_75"].get<int>(), d["constvel_fine_box_count_at_75"].get<int>());
   }
   std::printf("  thesis: coarse 17/19 (%.0f %%), fine after 75 %% 11/19 (%.0f %%)\n", 100.0 * 17 / 19, 100.0 * 11 / 19);
   std::printf("  onset detected in %.0f %% of the reaches, median %.3f s after the true start; end time error median %.3f s\n",

@@ -14,11 +14,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <fstream>
 #include <limits>
 #include <map>
-#include <mutex>
 
 namespace hs::app {
 
@@ -156,19 +154,9 @@ int evaluate(const Context& ctx, const EvalArgs& args, int threads) {
   const auto bt_directory = ctx.resolve(ctx.params.motion.bt.directory);
 
   std::vector<EvaluationRecord> records(trials.size());
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
   run_parallel(trials.size(), threads, "evaluate", [&]() {
-    return [&](std::size_t k) {
-      try {
-        records[k] = run_evaluation_trial(model, ctx.params, trials[k], bt_directory);
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    };
+    return [&](std::size_t k) { records[k] = run_evaluation_trial(model, ctx.params, trials[k], bt_directory); };
   });
-  if (failure) std::rethrow_exception(failure);
 
   // ---- figures -------------------------------------------------------------------------------
   Tally all;

@@ -54,8 +54,8 @@ int predict(const Context& ctx, const PredictArgs& args) {
   std::ofstream out(args.out);
   if (!out) throw InputError({args.out.string()}, "cannot write");
   out << "t,stage,static_x,static_y,static_z,dynamic_x,dynamic_y,dynamic_z,integrated_x,integrated_y,integrated_z,t_end\n";
-  std::optional<Vec3> wrist, torso, last_torso;
-  double last_torso_t = 0;
+  std::optional<Vec3> wrist, torso;
+  WalkingVelocity walking(params.body_velocity_window, params.body_min_speed);  // from the torso
   Vec3 body_velocity = Vec3::Zero();
   long predicted = 0;
   std::optional<Seconds> onset;
@@ -71,12 +71,8 @@ int predict(const Context& ctx, const PredictArgs& args) {
     if (has_torso) {
       const Vec3 tor = vec(row, itx);
       if (tor.allFinite()) {
-        if (last_torso && t > last_torso_t) {
-          const Vec3 v = (tor - *last_torso) / (t - last_torso_t);
-          body_velocity = 0.7 * body_velocity + 0.3 * Vec3(v.x(), v.y(), 0.0);
-        }
-        last_torso = tor;
-        last_torso_t = t;
+        walking.add(t, tor);
+        body_velocity = walking.velocity();
         torso = tor;
       }
     }

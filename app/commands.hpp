@@ -88,7 +88,14 @@ int predict(const Context& ctx, const PredictArgs& args);
 // evaluations (eval_common.hpp has their shared arguments)
 struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
-int eval_otp(const Context& ctx, const EvalArgs& args);
+/// The robot of eval-otp: the whole stack (the behaviour reaches for the integrated OTP; default)
+/// or the scripted arm held out in front when the person starts to reach (the predictor alone).
+enum class EvalOtpRobot { kStack, kScripted };
+struct EvalOtpOptions {
+  EvalOtpRobot robot = EvalOtpRobot::kStack;
+  int threads = 0;  ///< worker threads (0: every core)
+};
+int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& options);
 /// `sweep`: repeat every trial with the force threshold scaled (the trade-off curve).
 /// `trace`: also write every trial's signals (at the configured threshold) to out/traces/.
 int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool trace);

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <fstream>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 #include <thread>
@@ -98,11 +100,18 @@ void run_parallel(std::size_t count, int threads, const std::string& label,
                   const std::function<std::function<void(std::size_t)>()>& make_worker) {
   const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<std::size_t> next{0}, done{0};
+  std::exception_ptr failure;  // the first job that threw: rethrown here once every worker stopped
+  std::mutex failure_mutex;
   std::vector<std::thread> pool;
   for (int t = 0; t < n; ++t)
     pool.emplace_back([&, job = make_worker()]() {
       for (std::size_t k; (k = next.fetch_add(1)) < count;) {
-        job(k);
+        try {
+          job(k);
+        } catch (...) {
+          const std::lock_guard lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
         done.fetch_add(1);
       }
     });
@@ -113,6 +122,7 @@ void run_parallel(std::size_t count, int threads, const std::string& label,
   }
   for (auto& t : pool) t.join();
   progress.finish();
+  if (failure) std::rethrow_exception(failure);
 }
 
 double median(std::vector<double> v) { return percentile(std::move(v), 50.0); }

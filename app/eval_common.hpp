@@ -48,7 +48,8 @@ void write_json(const std::filesystem::path& file, const nlohmann::json& j);
 
 /// Runs jobs 0..count-1 on `threads` worker threads (0: every core) with a progress bar labelled
 /// `label`. `make_worker` is called once per thread and returns that thread's job function (so a
-/// worker can own what is not thread-safe, e.g. a collision checker).
+/// worker can own what is not thread-safe, e.g. a collision checker). The first exception a job
+/// throws is rethrown once every worker stopped (the other jobs still run).
 void run_parallel(std::size_t count, int threads, const std::string& label,
                   const std::function<std::function<void(std::size_t)>()>& make_worker);
 

@@ -136,6 +136,12 @@ int main(int argc, char** argv) {
   EvalArgs evo_args;
   std::string evo_out = "out/eval-otp";
   add_eval_options(evo, evo_args, evo_out);
+  EvalOtpOptions evo_options;
+  std::string evo_robot = "stack";
+  evo->add_option("--robot", evo_robot, "stack (the behaviour reaches for the integrated OTP) | scripted (an arm held out: the predictor alone)")
+      ->check(CLI::IsMember({"stack", "scripted"}))
+      ->capture_default_str();
+  evo->add_option("--threads", evo_options.threads, "worker threads (0: every core)")->capture_default_str();
 
   // eval-transfer
   auto* evx = cli.add_subcommand("eval-transfer", "score the transfer triggers on the simulator (false / missed / late, latency, visual share)");
@@ -312,7 +318,8 @@ int main(int argc, char** argv) {
     }
     if (*evo) {
       evo_args.out = evo_out;
-      return eval_otp(ctx, evo_args);
+      evo_options.robot = evo_robot == "scripted" ? EvalOtpRobot::kScripted : EvalOtpRobot::kStack;
+      return eval_otp(ctx, evo_args, evo_options);
     }
     if (*evx) {
       evx_args.out = evx_out;

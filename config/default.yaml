@@ -169,7 +169,8 @@ perception:
 prediction:
   otp:
     method: "integrated"  # predictor or baseline (one of: integrated current_hand constant_velocity) (live)
-    wrist_weight: 0.9  # static OTP height: weight of the wrist height (eq 8.2) range 0..1 (live)
+    wrist_weight: 0  # static OTP height: weight of the wrist height (eq 8.2: 0.65) range 0..1 (live)
+    torso_weight: 0.8  # static OTP height: weight of the torso height (eq 8.2: 0.35) range 0..1.5 (live)
     distance_factor: 0.5  # static OTP distance: share of the hand's distance (eq 8.2) range 0..1 (live)
     distance_from: "torso"  # static OTP distance as a share of the hand's (thesis) or the torso's distance (one of: hand torso) (live)
     lateral_share: 0.5  # static OTP offset: share of the wrist's offset from the torso kept (0: eq 8.2) range 0..1 (live)
@@ -183,6 +184,8 @@ prediction:
     model_fit: true  # refine start and end time by a least-squares fit of the minimum-jerk model (live)
     model_fit_after: 0.25  # the model fit starts this long after the onset [s] range 0..3 (live)
     extremum_drop: 0.04  # a peak is taken once the signal fell this share below it range 0..0.5 (live)
+    body_velocity_window: 0.6  # walking velocity: least-squares line through the person track over this long [s] range 0.1..3 (live)
+    body_min_speed: 0.2  # a slower walking velocity counts as standing [m/s] range 0..1 (live)
     onset_speed: 0.15  # hand speed towards the robot that marks a reach [m/s] range 0.02..3 (live)
     onset_rest_speed: 0.08  # the onset is dated back to the last time below this speed [m/s] range 0..1 (live)
     onset_search: 0.25  # reach start fitted within this much around its first estimate [s] range 0..1 (live)
@@ -196,6 +199,7 @@ prediction:
     lock_distance: 0.06  # integrated OTP locks to the hand this close to it [m] range 0..0.5 (live)
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)
+    lock_speed_share: 0.6  # either lock waits until the hand slowed below this share of its peak speed range 0..1 (live)
 motion:
   receive_arm: "nearest"  # the arm that receives: the one on the OTP's side, or a fixed one (one of: nearest right left) (live)
   receive_arm_margin: 0  # with nearest: the left arm receives when the OTP is this far left of the torso centre [m] range -0.5..0.5 (live)

@@ -283,7 +283,14 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   EXPECT_NE(summary.find("\"trials\": 2"), std::string::npos) << summary;
   EXPECT_FALSE(read_file(out + "/otp.png").empty());
-  EXPECT_NE(read_file(out + "/steps.csv").find("trial,t,tau,stage"), std::string::npos);
+  EXPECT_NE(read_file(out + "/steps.csv").find("trial,t,tau,onset,t_end,stage,true_x"), std::string::npos);
+  EXPECT_NE(summary.find("\"robot\": \"stack\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"person_gives\""), std::string::npos) << summary;
+  // the predictor alone, with the scripted arm
+  const Outcome scripted = run("eval-otp --tasks 3 --persona naive --trials 1 --robot scripted --out " + out);
+  ASSERT_EQ(scripted.status, 0) << scripted.output;
+  EXPECT_NE(read_file(out + "/summary.json").find("\"robot\": \"scripted\""), std::string::npos);
+  EXPECT_EQ(run("eval-otp --robot puppet --out " + out).status, 2);
 }
 
 TEST(Cli, EvalTransferWritesSummaryCsvAndPlot) {

@@ -35,6 +35,7 @@ class ReachObserver {
     updates_ = 0;
     above_ = 0;
     peak_speed_ = peak_acc_ = 0;
+    max_speed_ = 0;
     min_acc_ = 0;
     speed_done_ = acc_done_ = dec_done_ = false;
     landmarks_.clear();
@@ -59,6 +60,9 @@ class ReachObserver {
   int updates() const { return updates_; }
   /// Velocity estimated at the newest sample (end of the fit window).
   const Vec3& velocity_now() const { return v_now_; }
+  /// Speed along the reach: the newest centred estimate, and the highest since the onset.
+  double speed() const { return onset_ && !centred_.empty() ? centred_.back().speed : 0.0; }
+  double peak_speed() const { return max_speed_; }
 
  private:
   struct Centred {
@@ -112,6 +116,7 @@ class ReachObserver {
                                                                   : Vec3::UnitX();
     c.speed = v_rel.dot(d);
     c.acc = c.a.dot(d);
+    if (c.t >= onset_->t) max_speed_ = std::max(max_speed_, c.speed);
     centred_.push_back(c);
     while (centred_.size() > 300) centred_.pop_front();
     update_end_time();
@@ -124,9 +129,10 @@ class ReachObserver {
     const Centred& c = centred_.back();
     above_ = speed_now >= p_.onset_speed ? above_ + 1 : 0;
     if (above_ < p_.onset_samples) return;
-    // date it back to the last moment of rest
+    // date it back to the last moment of rest, at most half a reach back: a reach passes the onset
+    // speed early in its first half; an older rest belongs to the walk in, not to this reach
     std::size_t k = centred_.size() - 1;
-    while (k > 0 && centred_[k].speed > p_.onset_rest_speed) --k;
+    while (k > 0 && centred_[k].speed > p_.onset_rest_speed && centred_[k - 1].t >= c.t - 0.5 * p_.default_duration) --k;
     const Centred& rest = centred_[k];
     Vec3 to_receiver = receiver_.origin - rest.p;
     to_receiver.z() = 0;
@@ -145,7 +151,10 @@ class ReachObserver {
       const double back = (c.t - rest.t) * std::sqrt(vr) / (std::sqrt(vd) - std::sqrt(vr));
       start = rest.t - std::clamp(back, 0.0, 0.3);
     }
-    onset_ = fit_onset(start - p_.onset_search, std::min(start + p_.onset_search, samples_.back().t));
+    // the hand was at rest at rest.t: the start lies shortly before it at the earliest, not further
+    // back among older samples (e.g. the tracker settling onto the hand when it began)
+    onset_ = fit_onset(rest.t - p_.onset_search, std::min(start + p_.onset_search, samples_.back().t));
+    first_onset_ = onset_->t;
     tf_ = onset_->t + p_.default_duration;
     centred_.erase(centred_.begin(), centred_.begin() + static_cast<std::ptrdiff_t>(k));
   }
@@ -260,7 +269,9 @@ class ReachObserver {
       }
       const double duration = (n * sut - su * st) / (n * suu - su * su);
       const double start = (st - duration * su) / n;
-      if (duration > 0.4 * p_.default_duration && duration < 3.0 * p_.default_duration) {
+      // believable, and the start within onset_search of where it was first found
+      if (duration > 0.4 * p_.default_duration && duration < 3.0 * p_.default_duration &&
+          std::abs(start - first_onset_) <= p_.onset_search) {
         t0 = start;
         tf = start + duration;
       }
@@ -293,11 +304,13 @@ class ReachObserver {
   void refine_model() {
     const Seconds now = samples_.back().t;
     if (now - onset_->t < p_.model_fit_after) return;
-    const Seconds from = onset_->t - 0.2;
-    Seconds t0 = onset_->t;
+    // the samples and the start's range are anchored at the first onset estimate: the start may
+    // move by onset_search, not wander back into the tracker's noise before the reach call by call
+    const Seconds lo = first_onset_ - p_.onset_search, from = lo - 0.2;
+    Seconds t0 = std::max(onset_->t, lo);
     double T = tf_ - t0;
     double best = fit_points(t0, T, from, nullptr);
-    pattern_search(t0, T, best, from, {-1e9, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration}, 0.02, 0.08, 5e-4);
+    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration}, 0.02, 0.08, 1e-4);
     Vec3 h0 = onset_->p;
     fit_points(t0, T, from, &h0);
     onset_ = Sample{t0, h0};
@@ -356,6 +369,8 @@ class ReachObserver {
   int updates_ = 0;
   int above_ = 0;
   double peak_speed_ = 0, peak_acc_ = 0, min_acc_ = 0;
+  double max_speed_ = 0;     // along the reach since the onset
+  Seconds first_onset_ = 0;  // the reach start as first detected
   std::size_t peak_speed_i_ = 0, peak_acc_i_ = 0, min_acc_i_ = 0;
   bool speed_done_ = false, acc_done_ = false, dec_done_ = false;
   std::vector<std::pair<double, Seconds>> landmarks_;  // (tau, time) of the extrema seen
@@ -476,7 +491,11 @@ class IntegratedPredictor final : public PredictorBase {
       const Vec3 blended = w * *out.dynamic_otp + (1.0 - w) * s;                   // eq 8.9
       out.stage = OtpStage::kBlended;
       out.integrated_otp = blended;
-      if (((blended - hand).norm() < p_.lock_distance && tau >= p_.lock_min_tau) || tau >= p_.lock_tau) {
+      // only once the hand slows down: a wrong, early end time must not pin the OTP on a hand that
+      // is still on its way
+      const bool slowing = observer_.speed() < std::max(p_.lock_speed_share * observer_.peak_speed(), p_.onset_rest_speed);
+      const bool close = (blended - hand).norm() < p_.lock_distance && tau >= p_.lock_min_tau;
+      if (slowing && (close || tau >= p_.lock_tau)) {
         locked_ = true;
         out.stage = OtpStage::kLocked;
         out.integrated_otp = hand;
@@ -548,11 +567,39 @@ class ConstantVelocityPredictor final : public PredictorBase {
 
 }  // namespace
 
+void WalkingVelocity::add(Seconds t, const Vec3& position) {
+  if (!samples_.empty() && t <= samples_.back().first) return;
+  if (!position.allFinite()) return;
+  samples_.emplace_back(t, Vec3(position.x(), position.y(), 0.0));
+  while (!samples_.empty() && samples_.front().first < t - window_) samples_.pop_front();
+}
+
+Vec3 WalkingVelocity::velocity() const {
+  if (samples_.size() < 3) return Vec3::Zero();
+  double st = 0;
+  Vec3 sp = Vec3::Zero();
+  for (const auto& [t, p] : samples_) {
+    st += t;
+    sp += p;
+  }
+  const double n = static_cast<double>(samples_.size()), tm = st / n;
+  const Vec3 pm = sp / n;
+  double stt = 0;
+  Vec3 stp = Vec3::Zero();
+  for (const auto& [t, p] : samples_) {
+    stt += (t - tm) * (t - tm);
+    stp += (t - tm) * (p - pm);
+  }
+  if (stt < 1e-9) return Vec3::Zero();
+  const Vec3 v = stp / stt;
+  return v.norm() < min_speed_ ? Vec3::Zero() : v;
+}
+
 Vec3 static_otp(const ReceiverFrame& r, const Vec3& hand, const Vec3& wrist, const Vec3& torso, const OtpParams& p) {
   const Vec3 f = r.forward(), l = r.left();
   const auto distance = [&](const Vec3& x) { return (x - r.origin).dot(f); };
   const auto offset = [&](const Vec3& x) { return (x - r.origin).dot(l); };
-  const double height = p.wrist_weight * wrist.z() + (1.0 - p.wrist_weight) * torso.z();  // eq 8.2
+  const double height = p.wrist_weight * wrist.z() + p.torso_weight * torso.z();  // eq 8.2
   const double dist = p.distance_factor * distance(p.distance_from == OtpDistanceFrom::kHand ? hand : torso);
   const double off = offset(hand) + (offset(torso) - offset(wrist)) + p.lateral_share * (offset(wrist) - offset(torso));
   Vec3 out = r.origin + f * dist + l * off;

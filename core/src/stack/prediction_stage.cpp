@@ -11,15 +11,21 @@ PredictionStage::PredictionStage(const RobotModel& model, const Params& params)
     : PredictionStage(model, params, params.prediction.otp.method) {}
 
 PredictionStage::PredictionStage(const RobotModel& model, const Params& params, OtpMethod method)
-    : model_(model), params_(params), method_(method), predictor_(make_otp_predictor(method, params.prediction.otp)) {}
+    : model_(model),
+      params_(params),
+      method_(method),
+      predictor_(make_otp_predictor(method, params.prediction.otp)),
+      walking_(params.prediction.otp.body_velocity_window, params.prediction.otp.body_min_speed) {}
 
 void PredictionStage::set_params(const Params& params) {
   params_ = params;
   predictor_->set_params(params.prediction.otp);
+  walking_.set(params.prediction.otp.body_velocity_window, params.prediction.otp.body_min_speed);
 }
 
 void PredictionStage::begin(Seconds now, const PerceptionStage& perception) {
   predictor_->reset();
+  walking_.reset();
   started_ = now;
   fed_ = now - 1e-6;
   initiated_ = false;
@@ -59,7 +65,10 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
     predictor_->set_body(s.stamp, wrist.confidence >= kMinKeypointConfidence ? std::optional<Vec3>(camera * wrist.position) : std::nullopt,
                          torso.confidence >= kMinKeypointConfidence ? std::optional<Vec3>(camera * torso.position) : std::nullopt);
   }
-  for (const auto& p : batch.people) predictor_->set_body_velocity(Vec3(p.velocity.x(), p.velocity.y(), 0.0));
+  if (!batch.people.empty()) {
+    for (const auto& p : batch.people) walking_.add(p.stamp, Vec3(p.position.x(), p.position.y(), 0.0));
+    predictor_->set_body_velocity(walking_.velocity());
+  }
 
   for (const auto& [stamp, position] : tracker.track_history()) {
     if (stamp <= fed_) continue;

@@ -32,6 +32,7 @@ TEST(OtpPrediction, StaticOtpFollowsEquation82) {
   OtpParams p;
   p.distance_from = OtpDistanceFrom::kHand;  // the thesis's form and constants
   p.wrist_weight = 0.65;
+  p.torso_weight = 0.35;
   p.distance_factor = 0.4;
   p.lateral_share = 0.0;
   const Vec3 hand(1.6, 0.2, 0.9), wrist(1.62, 0.22, 0.95), torso(1.75, 0.05, 1.25);
@@ -195,6 +196,107 @@ TEST(OtpPrediction, TrackingThatBeginsMidReachStillFindsALongReach) {
     const double t = k / small.rate;
     if (t < small.t0 + 0.3 * small.duration) continue;
     EXPECT_FALSE(other->update(t, small.at(t)).reaching) << t;
+  }
+}
+
+TEST(WalkingVelocity, StandingStillReadsZeroWalkingReadsItsSpeed) {
+  // a laser person track as the simulator's: positions noisy by 0.03 m at 10 Hz
+  Rng rng(3);
+  WalkingVelocity walking(0.6, 0.2);
+  Vec3 differenced = Vec3::Zero(), last = Vec3::Zero();
+  int moving = 0, differenced_moving = 0, n = 0;
+  for (int k = 0; k < 600; ++k) {
+    const double t = k / 10.0;
+    const Vec3 p(1.5 + 0.03 * rng.normal(), 0.2 + 0.03 * rng.normal(), 0.0);
+    walking.add(t, p);
+    if (k > 0) differenced = 0.5 * differenced + 0.5 * (p - last) / 0.1;  // a smoothed difference
+    last = p;
+    if (k < 7) continue;
+    ++n;
+    moving += walking.velocity().norm() > 0.0;
+    differenced_moving += differenced.norm() > 0.2;
+  }
+  EXPECT_LE(moving, n / 100);            // standing reads as standing
+  EXPECT_GE(differenced_moving, n / 2);  // what a differenced track would have claimed
+  // walking towards the robot at 0.8 m/s
+  WalkingVelocity walk(0.6, 0.2);
+  for (int k = 0; k < 40; ++k) {
+    const double t = k / 10.0;
+    walk.add(t, Vec3(3.0 - 0.8 * t + 0.03 * rng.normal(), 0.2 + 0.03 * rng.normal(), 1.0));
+    if (k >= 7) {
+      EXPECT_NEAR(walk.velocity().x(), -0.8, 0.2) << t;
+      EXPECT_EQ(walk.velocity().z(), 0.0);
+    }
+  }
+  walk.add(1.0, Vec3(9, 9, 9));  // older: ignored
+  EXPECT_NEAR(walk.velocity().x(), -0.8, 0.2);
+}
+
+TEST(OtpPrediction, AStillHandBesideANoisyPersonTrackIsNoReach) {
+  // the giver stands holding the object out; the tracked hand jitters, the person track is noisy
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng rng(seed);
+    const OtpParams p;
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(robot());
+    pred->initiate(0.0);
+    WalkingVelocity walking(p.body_velocity_window, p.body_min_speed);
+    for (int k = 0; k < 300; ++k) {
+      const double t = k / 30.0;
+      if (k % 3 == 0) {
+        walking.add(t, Vec3(1.75 + 0.03 * rng.normal(), 0.2 + 0.03 * rng.normal(), 0.0));
+        pred->set_body_velocity(walking.velocity());
+      }
+      const Vec3 hand = Vec3(1.3, 0.2, 1.05) + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.004 +
+                        Vec3(0, 0, rng.chance(0.3) ? 0.02 : 0.0);  // the tracker toggles between two clusters
+      EXPECT_FALSE(pred->update(t, hand).reaching) << "seed " << seed << " t " << t;
+    }
+  }
+}
+
+TEST(OtpPrediction, TheLockWaitsForTheHandToSlowDown) {
+  // the end time is wrong (the reach takes 1.24 s, the predictor assumes 0.6 s and never updates it):
+  // locking at lock_tau of the assumed duration would pin the OTP on a hand 40 % of the way
+  const IdealReach r;
+  OtpParams p = ideal_params(r);
+  p.default_duration = 0.6;
+  p.model_fit = false;
+  auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+  pred->set_receiver(robot());
+  std::optional<double> locked_tau;
+  for (int k = 0; k <= 120 && !locked_tau; ++k) {
+    const double t = k / r.rate;
+    const OtpPrediction o = pred->update(t, r.at(t));
+    if (o.stage == OtpStage::kLocked) locked_tau = (t - r.t0) / r.duration;
+  }
+  ASSERT_TRUE(locked_tau);
+  EXPECT_GE(*locked_tau, 0.7);  // the speed fell below 0.6 of its peak at tau 0.73
+  EXPECT_LE(*locked_tau, 0.9);
+}
+
+TEST(OtpPrediction, TheReachStartStaysNearTheTruthOnNoisyData) {
+  // the start may move by onset_search around its first estimate, never wander off into the noise
+  // before the reach, and it converges on the truth
+  const IdealReach r;
+  const OtpParams p;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Rng rng(seed);
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(robot());
+    std::optional<Seconds> last;
+    for (int k = 0; k <= 90; ++k) {
+      const double t = k / r.rate;
+      // the tracker sags 6 cm onto the forearm for a moment before the reach
+      const Vec3 sag = t > r.t0 - 0.4 && t < r.t0 - 0.2 ? Vec3(0, 0, -0.06) : Vec3::Zero();
+      const OtpPrediction o = pred->update(t, r.at(t) + sag + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.006);
+      if (o.onset_time) {
+        // a first estimate may reach back to the rest before the sag (0.4 s) less onset_search
+        EXPECT_NEAR(*o.onset_time, r.t0, 0.4 + p.onset_search) << "seed " << seed << " t " << t;
+        last = o.onset_time;
+      }
+    }
+    ASSERT_TRUE(last) << seed;
+    EXPECT_NEAR(*last, r.t0, 0.05) << seed;
   }
 }
 

@@ -17,7 +17,8 @@ inline constexpr std::string_view kOtpDistanceFromNames[] = {"hand", "torso"};
 struct OtpParams {
   OtpMethod method = OtpMethod::kIntegrated;  // the predictor, or one of the two baselines
   // static OTP (eq 8.2)
-  double wrist_weight = 0.9;       // [1] height = w * wrist height + (1 - w) * torso height
+  double wrist_weight = 0.0;       // [1] height = wrist_weight * wrist height + torso_weight * torso height
+  double torso_weight = 0.8;       // [1] (the thesis: 0.65 and 0.35)
   double distance_factor = 0.5;    // [1] distance = f * hand (or torso) distance from the robot
   OtpDistanceFrom distance_from = OtpDistanceFrom::kTorso;
   double lateral_share = 0.5;      // [1] offset moved this share of the wrist's side offset from the torso (0: eq 8.2)
@@ -32,7 +33,9 @@ struct OtpParams {
   bool model_fit = true;           // refine start and end time by fitting the whole model to the reach so far
   double model_fit_after = 0.25;   // [s] after the onset
   double extremum_drop = 0.04;     // [1] a peak is taken once the signal fell this share below it
-  // reach onset
+  // reach onset, judged relative to the walking body
+  double body_velocity_window = 0.6;  // [s] the walking velocity: a line through the person track's positions of this long
+  double body_min_speed = 0.2;        // [m/s] slower counts as standing
   double onset_speed = 0.15;       // [m/s] speed (towards the robot) that marks a reach
   double onset_rest_speed = 0.08;  // [m/s] the onset is dated back to the last time below this
   int onset_samples = 3;           // samples above onset_speed in a row
@@ -50,12 +53,15 @@ struct OtpParams {
   double lock_distance = 0.06;     // [m] once the integrated OTP is this close to the hand, it locks to the hand
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
+  double lock_speed_share = 0.6;   // [1] either lock waits until the hand slowed below this share of the reach's peak speed
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v(s.method, {.name = "method", .live = true, .doc = "predictor or baseline", .choices = kOtpMethodNames});
     v(s.wrist_weight, {.name = "wrist_weight", .unit = "1", .min = 0, .max = 1, .live = true,
-                       .doc = "static OTP height: weight of the wrist height (eq 8.2)"});
+                       .doc = "static OTP height: weight of the wrist height (eq 8.2: 0.65)"});
+    v(s.torso_weight, {.name = "torso_weight", .unit = "1", .min = 0, .max = 1.5, .live = true,
+                       .doc = "static OTP height: weight of the torso height (eq 8.2: 0.35)"});
     v(s.distance_factor, {.name = "distance_factor", .unit = "1", .min = 0, .max = 1, .live = true,
                           .doc = "static OTP distance: share of the hand's distance (eq 8.2)"});
     v(s.distance_from, {.name = "distance_from", .live = true,
@@ -80,6 +86,10 @@ struct OtpParams {
                           .doc = "the model fit starts this long after the onset"});
     v(s.extremum_drop, {.name = "extremum_drop", .unit = "1", .min = 0, .max = 0.5, .live = true,
                         .doc = "a peak is taken once the signal fell this share below it"});
+    v(s.body_velocity_window, {.name = "body_velocity_window", .unit = "s", .min = 0.1, .max = 3, .live = true,
+                               .doc = "walking velocity: least-squares line through the person track over this long"});
+    v(s.body_min_speed, {.name = "body_min_speed", .unit = "m/s", .min = 0, .max = 1, .live = true,
+                         .doc = "a slower walking velocity counts as standing"});
     v(s.onset_speed, {.name = "onset_speed", .unit = "m/s", .min = 0.02, .max = 3, .live = true,
                       .doc = "hand speed towards the robot that marks a reach"});
     v(s.onset_rest_speed, {.name = "onset_rest_speed", .unit = "m/s", .min = 0, .max = 1, .live = true,
@@ -105,6 +115,8 @@ struct OtpParams {
                        .doc = "the closeness lock waits for this share of the reach"});
     v(s.lock_tau, {.name = "lock_tau", .unit = "1", .min = 0.3, .max = 2, .live = true,
                    .doc = "and locks at the latest at this share of the reach"});
+    v(s.lock_speed_share, {.name = "lock_speed_share", .unit = "1", .min = 0, .max = 1, .live = true,
+                           .doc = "either lock waits until the hand slowed below this share of its peak speed"});
   }
 };
 

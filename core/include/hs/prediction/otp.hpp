@@ -81,6 +81,29 @@ std::unique_ptr<OtpPredictor> make_otp_predictor(OtpMethod method, const OtpPara
 Vec3 static_otp(const ReceiverFrame& receiver, const Vec3& hand, const Vec3& wrist, const Vec3& torso,
                 const OtpParams& params);
 
+/// The giver's walking velocity from a stream of floor positions (a person track, or the torso):
+/// the slope of a least-squares line through the positions of the last `window` seconds, zero below
+/// `min_speed`. A differentiated track is as noisy as its positions divided by their interval
+/// (0.03 m at 10 Hz: +-0.4 m/s); a person standing still must not seem to step back while the hand
+/// seems to come forward.
+class WalkingVelocity {
+ public:
+  WalkingVelocity(double window, double min_speed) : window_(window), min_speed_(min_speed) {}
+  void set(double window, double min_speed) {
+    window_ = window;
+    min_speed_ = min_speed;
+  }
+  void reset() { samples_.clear(); }
+  /// A floor position (x, y; z ignored) at time t; older or equal times are ignored.
+  void add(Seconds t, const Vec3& position);
+  /// Horizontal velocity (z = 0) from the samples in the window; zero with fewer than three.
+  Vec3 velocity() const;
+
+ private:
+  double window_, min_speed_;
+  std::deque<std::pair<Seconds, Vec3>> samples_;
+};
+
 /// s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, the minimum-jerk profile (eq 8.3).
 inline double min_jerk_profile(double tau) { return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau)); }
 

@@ -1,6 +1,6 @@
 // The prediction stage of the stack: feeds the OTP predictor with every frame the hand tracker
 // tracked (in capture order, catch-up frames included), the giver's wrist and torso from the
-// skeleton keypoints, the walking velocity from the person track, and the receiver frame from the
+// skeleton keypoints, the walking velocity from the person track (WalkingVelocity), and the receiver frame from the
 // robot's torso. The handover is initiated when the tracker starts (the static OTP is fixed then);
 // a new tracker start begins a new handover.
 #pragma once
@@ -43,6 +43,7 @@ class PredictionStage {
   Params params_;
   OtpMethod method_;
   std::unique_ptr<OtpPredictor> predictor_;
+  WalkingVelocity walking_;  ///< from the person track
   ReceiverFrame receiver_;
   std::optional<Seconds> started_;  ///< the tracker start this handover belongs to
   Seconds fed_ = -1;                ///< newest capture stamp given to the predictor
