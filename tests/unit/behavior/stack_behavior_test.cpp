@@ -114,6 +114,40 @@ TEST(Regrasp, TheRobotAdaptsAgainAfterAnEmptyClosing) {
   EXPECT_EQ(r.holder, ObjectHolder::kRobot);
 }
 
+// A giver who reached out while walking in holds the hand out, still, by the time the person
+// stops: there is no reach onset to see. The prediction stage counts the held-out hand as the
+// onset (PredictionStage::presented), with the hand as the OTP, and the robot reaches for it and
+// takes the object.
+TEST(PresentedHand, AHandHeldOutBeforeTheReachCouldBeSeenCountsAsTheOnset) {
+  Params params;
+  params.sim.human.reach_while_walking = 1.0;  // every giver reaches while walking in
+  int presented_runs = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    bool presented = false, hand_is_otp = false, reached_after = false;
+    const TaskRun r = run(
+        "task01_random_give.yaml", PersonaChoice::kNaive, seed, 30.0,
+        [&](Seconds, const HandoverStack& stack) {
+          const PredictionStage& pr = stack.prediction();
+          if (pr.presented() && !presented) {
+            presented = true;
+            const OtpPrediction& o = pr.latest();
+            hand_is_otp = !o.reaching && o.integrated_otp && (*o.integrated_otp - o.hand).norm() < 1e-9;
+          }
+          if (presented && stack.behavior().phase() == HandoverPhase::kBaseReach && stack.motion().reach().active())
+            reached_after = true;
+          return OperatorInput{};
+        },
+        params);
+    SCOPED_TRACE("seed " + std::to_string(seed) + "\n" + r.log());
+    if (!presented) continue;  // this giver was seen reaching after all (an ordinary onset)
+    ++presented_runs;
+    EXPECT_TRUE(hand_is_otp) << "the held-out hand is the OTP";
+    EXPECT_TRUE(reached_after) << "the robot reaches for it";
+    EXPECT_EQ(r.holder, ObjectHolder::kRobot);
+  }
+  EXPECT_GE(presented_runs, 3) << "of the four runs, the held-out hand was presented";
+}
+
 // The gestures in the whole handover: when the robot gives, its free arm presents below the
 // object during the reach and is back in its neutral pose at the end; when it receives, the hand
 // makes its grab in the air during the reach; the approach ends with the readiness motion.
