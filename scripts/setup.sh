@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev libfcl-dev libompl-dev
   libpcl-dev libopencv-dev libopencv-contrib-dev libassimp-dev
   libimgui-dev libglfw3-dev libosmesa6-dev
-  libpaho-mqtt-dev libpaho-mqttpp-dev mosquitto mosquitto-clients
+  libpaho-mqtt-dev libpaho-mqttpp-dev mosquitto mosquitto-clients openssl
   nlohmann-json3-dev libcli11-dev libspdlog-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth

@@ -2,12 +2,15 @@
 # Starts the handover-studio broker in the foreground: fills in mosquitto.conf.in with the ports
 # and the password file made by make_passwords.sh, then runs mosquitto on it.
 #
-# Usage: config/mqtt/run_broker.sh [--mqtt-port N] [--ws-port N] [--dir DIR]
+# Usage: config/mqtt/run_broker.sh [--mqtt-port N] [--ws-port N] [--bind ADDR] [--dir DIR]
+#                                  [--tls-port N [--certs CERTDIR]]
 #   defaults: MQTT 1883 on 127.0.0.1, WebSockets 9001, DIR as in make_passwords.sh
-#   (created with fresh passwords when DIR/passwd does not exist yet).
+#   (created with fresh passwords when DIR/passwd does not exist yet); with --tls-port also MQTT
+#   over TLS on ADDR:N with CERTDIR/ca.crt, server.crt, server.key (default DIR/certs, made by
+#   make_certs.sh for localhost when missing; clients then trust CERTDIR/ca.crt).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-mqtt_port=1883 ws_port=9001 bind=127.0.0.1
+mqtt_port=1883 ws_port=9001 bind=127.0.0.1 tls_port="" certs=""
 dir=${XDG_CONFIG_HOME:-$HOME/.config}/handover-studio/mqtt
 while (($#)); do
   case $1 in
@@ -15,15 +18,23 @@ while (($#)); do
     --ws-port) ws_port=$2; shift 2 ;;
     --bind) bind=$2; shift 2 ;;
     --dir) dir=$2; shift 2 ;;
-    *) echo "usage: $0 [--mqtt-port N] [--ws-port N] [--bind ADDR] [--dir DIR]" >&2; exit 2 ;;
+    --tls-port) tls_port=$2; shift 2 ;;
+    --certs) certs=$2; shift 2 ;;
+    *) echo "usage: $0 [--mqtt-port N] [--ws-port N] [--bind ADDR] [--dir DIR] [--tls-port N [--certs CERTDIR]]" >&2; exit 2 ;;
   esac
 done
 [[ -f $dir/passwd ]] || "$here/make_passwords.sh" "$dir"
 # run as whoever starts it (as root mosquitto would switch to its own user, which cannot read DIR)
 user_line="user $(id -un)"
+tls_listener=""
+if [[ -n $tls_port ]]; then
+  certs=${certs:-$dir/certs}
+  [[ -f $certs/server.crt ]] || "$here/make_certs.sh" "$certs"
+  tls_listener="listener $tls_port $bind\nprotocol mqtt\ncafile $certs/ca.crt\ncertfile $certs/server.crt\nkeyfile $certs/server.key\ntls_version tlsv1.2"
+fi
 sed -e "s|@PASSWORD_FILE@|$dir/passwd|" -e "s|@ACL_FILE@|$here/acl|" -e "s|@USER_LINE@|$user_line|" \
-    -e "s|@MQTT_PORT@|$mqtt_port|" -e "s|@MQTT_BIND@|$bind|" -e "s|@WS_PORT@|$ws_port|" \
+    -e "s|@MQTT_PORT@|$mqtt_port|" -e "s|@MQTT_BIND@|$bind|" -e "s|@WS_PORT@|$ws_port|" -e "s|@TLS_LISTENER@|$tls_listener|" \
     "$here/mosquitto.conf.in" >"$dir/mosquitto.conf"
-echo "run_broker: MQTT on $bind:$mqtt_port, WebSockets on port $ws_port; the studio's password: $dir/studio.pass"
+echo "run_broker: MQTT on $bind:$mqtt_port, WebSockets on port $ws_port${tls_port:+, MQTT over TLS on $bind:$tls_port (clients trust $certs/ca.crt)}; the studio's password: $dir/studio.pass"
 broker=$(command -v mosquitto || echo /usr/sbin/mosquitto)  # /usr/sbin may not be on a user's PATH
 exec "$broker" -c "$dir/mosquitto.conf"

@@ -63,7 +63,7 @@ bool port_accepts(int port) {
   return ok;
 }
 
-LocalBroker::LocalBroker(const std::filesystem::path& config_dir, std::filesystem::path mosquitto)
+LocalBroker::LocalBroker(const std::filesystem::path& config_dir, std::filesystem::path mosquitto, bool tls)
     : mosquitto_(std::move(mosquitto)) {
   char tmpl[] = "/tmp/hs_mr_broker_XXXXXX";
   if (!::mkdtemp(tmpl)) throw std::runtime_error("cannot create a temporary folder for the broker");
@@ -83,6 +83,17 @@ LocalBroker::LocalBroker(const std::filesystem::path& config_dir, std::filesyste
   fill("@MQTT_PORT@", std::to_string(port_));
   fill("@MQTT_BIND@", "127.0.0.1");
   fill("@WS_PORT@", std::to_string(ws_port_));
+  std::string tls_listener;
+  if (tls) {
+    const std::filesystem::path certs = dir_ / "certs";
+    const std::string make = (config_dir / "make_certs.sh").string() + " " + certs.string() + " localhost 127.0.0.1 >/dev/null";
+    if (std::system(make.c_str()) != 0) throw std::runtime_error("make_certs.sh failed (is openssl installed?)");
+    tls_port_ = free_loopback_port();
+    tls_listener = "listener " + std::to_string(tls_port_) + " 127.0.0.1\nprotocol mqtt\ncafile " + (certs / "ca.crt").string() +
+                   "\ncertfile " + (certs / "server.crt").string() + "\nkeyfile " + (certs / "server.key").string() +
+                   "\ntls_version tlsv1.2\n";
+  }
+  fill("@TLS_LISTENER@", tls_listener);
   std::ofstream(dir_ / "mosquitto.conf") << conf;
   start();
 }
@@ -105,7 +116,12 @@ void LocalBroker::start() {
     std::_Exit(127);
   }
   // the port may still be held for a moment after a restart: poll, and fail with the log
-  const bool up = poll_until([&] { return (port_accepts(port_) && port_accepts(ws_port_)) || exited(); }, 30) && !exited();
+  const bool up = poll_until([&] {
+                    return (port_accepts(port_) && port_accepts(ws_port_) && (tls_port_ == 0 || port_accepts(tls_port_))) ||
+                           exited();
+                  },
+                  30) &&
+                  !exited();
   if (!up) throw std::runtime_error("mosquitto (" + mosquitto_.string() + ") did not start: " + log());
 }
 

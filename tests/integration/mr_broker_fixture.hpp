@@ -31,10 +31,12 @@ namespace hs::test {
 /// Polls `done` every 10 ms for up to `seconds`.
 inline bool wait_until(const std::function<bool()>& done, double seconds = 30) { return mr::poll_until(done, seconds); }
 
-/// mosquitto on free loopback ports with the repository's ACL and freshly generated passwords.
+/// mosquitto on free loopback ports with the repository's ACL and freshly generated passwords
+/// (with `tls`, also a TLS listener with a certificate of a fresh private CA).
 class MosquittoBroker : public mr::LocalBroker {
  public:
-  MosquittoBroker() : LocalBroker(std::filesystem::path(HS_SOURCE_DIR) / "config/mqtt", HS_MOSQUITTO) {}
+  explicit MosquittoBroker(bool tls = false)
+      : LocalBroker(std::filesystem::path(HS_SOURCE_DIR) / "config/mqtt", HS_MOSQUITTO, tls) {}
 };
 
 /// A Paho client that records what it receives.

@@ -333,6 +333,47 @@ TEST(MrBroker, AWrongPasswordIsRefusedAndSaidSo) {
   EXPECT_NE(logs.all().find("as 'studio' failed"), std::string::npos) << logs.all();
 }
 
+// TLS (config/mqtt/make_certs.sh, the broker's TLS listener, tls.* of the client config): the
+// studio streams through the TLS listener when it trusts the broker's CA, and is refused, saying
+// so, when it trusts another one.
+TEST(MrBroker, StreamsOverTlsAndRefusesABrokerItDoesNotTrust) {
+  MosquittoBroker broker(true);
+  ASSERT_GT(broker.tls_port(), 0);
+  const ParamRegistry registry;
+  LogCapture logs;
+  MqttSettings settings = studio_settings(broker, "studio-tls");
+  settings.port = broker.tls_port();
+  settings.tls.enabled = true;
+  settings.tls.ca_file = broker.ca_file().string();
+  EXPECT_EQ(settings.server_uri().rfind("ssl://", 0), 0u);
+  MqttBridge bridge(settings, kTopics, registry, logs.sink());
+  bridge.set_description(description());
+  bridge.start();
+  ASSERT_TRUE(bridge.wait_connected(30)) << logs.all() << broker.log();
+  TestClient sub(broker, "experimenter", "sub-plain");  // the plain listener: the same broker
+  sub.subscribe(kTopics.state());
+  for (int i = 0; i < 200 && sub.count(kTopics.state()) < 5; ++i) {
+    bridge.offer(synthetic_scene(i));
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  }
+  EXPECT_GE(sub.count(kTopics.state()), 5u) << logs.all();
+  bridge.stop();
+
+  // another CA: the broker's certificate is not trusted
+  const std::filesystem::path other = broker.dir() / "other_ca";
+  const std::string make = std::string(HS_SOURCE_DIR) + "/config/mqtt/make_certs.sh " + other.string() + " >/dev/null";
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  LogCapture refused;
+  MqttSettings untrusting = settings;
+  untrusting.client_id = "studio-untrusting";
+  untrusting.tls.ca_file = (other / "ca.crt").string();
+  MqttBridge stranger(untrusting, kTopics, registry, refused.sink());
+  stranger.start();
+  EXPECT_TRUE(wait_until([&] { return refused.count("failed") >= 1; })) << refused.all();
+  EXPECT_FALSE(stranger.connected());
+  EXPECT_NE(refused.all().find(settings.server_uri()), std::string::npos) << refused.all();
+}
+
 TEST(MrBroker, OnlyTheOperatorMayChangeParametersOrSendCommands) {
   MosquittoBroker broker;
   const ParamRegistry registry;

@@ -111,7 +111,8 @@ before(async () => {
     .replaceAll('@USER_LINE@', process.getuid() === 0 ? 'user root' : '')
     .replaceAll('@MQTT_PORT@', String(ctx.mqttPort))
     .replaceAll('@MQTT_BIND@', '127.0.0.1')
-    .replaceAll('@WS_PORT@', String(ctx.wsPort));
+    .replaceAll('@WS_PORT@', String(ctx.wsPort))
+    .replaceAll('@TLS_LISTENER@', '');
   fs.writeFileSync(path.join(ctx.dir, 'mosquitto.conf'), conf);
   ctx.broker = run(env.HS_MOSQUITTO ?? '/usr/sbin/mosquitto', ['-c', path.join(ctx.dir, 'mosquitto.conf')]);
   await waitFor('mosquitto', async () => {

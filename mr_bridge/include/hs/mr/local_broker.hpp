@@ -23,7 +23,10 @@ class LocalBroker {
  public:
   /// `config_dir`: the repository's config/mqtt (template, ACL, make_passwords.sh); `mosquitto`: the
   /// broker executable. Starts it; throws std::runtime_error with the broker's log when it does not.
-  LocalBroker(const std::filesystem::path& config_dir, std::filesystem::path mosquitto = "/usr/sbin/mosquitto");
+  /// With `tls`, a third listener speaks MQTT over TLS with a certificate of a private CA made by
+  /// config_dir/make_certs.sh (tls_port(), ca_file()).
+  LocalBroker(const std::filesystem::path& config_dir, std::filesystem::path mosquitto = "/usr/sbin/mosquitto",
+              bool tls = false);
   ~LocalBroker();
   LocalBroker(const LocalBroker&) = delete;
   LocalBroker& operator=(const LocalBroker&) = delete;
@@ -37,6 +40,9 @@ class LocalBroker {
   int ws_port() const { return ws_port_; }
   std::string uri() const { return "tcp://127.0.0.1:" + std::to_string(port_); }
   std::string ws_uri() const { return "ws://127.0.0.1:" + std::to_string(ws_port_); }
+  /// The TLS listener's port (0 without TLS) and the CA certificate that signed the broker's.
+  int tls_port() const { return tls_port_; }
+  std::filesystem::path ca_file() const { return dir_ / "certs" / "ca.crt"; }
   /// The generated password of a user of config/mqtt/acl, and the file holding it.
   std::string password(const std::string& user) const;
   std::filesystem::path password_file(const std::string& user) const { return dir_ / (user + ".pass"); }
@@ -49,7 +55,7 @@ class LocalBroker {
   bool exited();
 
   std::filesystem::path dir_, mosquitto_;
-  int port_ = 0, ws_port_ = 0;
+  int port_ = 0, ws_port_ = 0, tls_port_ = 0;
   pid_t pid_ = -1;
 };
 
