@@ -108,7 +108,8 @@ int serve(const Context& ctx, const ServeArgs& args) {
   auto next_report = start + std::chrono::seconds(5);
   ScenePtr last;
   bool restarting = false, ever_connected = false;
-  long edits_applied = 0, commands = 0, poses = 0;
+  long edits_applied = 0, commands = 0, poses = 0, faces = 0;
+  std::string participant;  // the headset last taken as the participant's
   while (!g_stop) {
     const auto now = Clock::now();
     if (args.duration && std::chrono::duration<double>(now - start).count() >= *args.duration) break;
@@ -141,8 +142,20 @@ int serve(const Context& ctx, const ServeArgs& args) {
       ++commands;
       spdlog::info("mqtt: operator command '{}' ({})", mr::kCommandNames[static_cast<int>(c.kind)], c.id);
     }
-    // headset poses: decoded and available (bridge.latest_headset_poses()); not yet fed to the stack
-    poses += static_cast<long>(bridge.take_headset_poses().size());
+    // headset poses: the participant's (the headset at the tracked person) is the face the robot
+    // looks at; an experimenter's elsewhere in the room is only counted
+    for (const mr::HeadsetPose& pose : bridge.take_headset_poses()) {
+      ++poses;
+      if (!scene) continue;
+      if (const auto face = mr::participant_face(pose, *scene, settings.participant_distance, scene->time)) {
+        live.add_face(*face);
+        ++faces;
+        if (participant != pose.headset) {
+          participant = pose.headset;
+          spdlog::info("mqtt: headset '{}' is at the tracked person: its pose is the person's face", pose.headset);
+        }
+      }
+    }
 
     // the scenario ended: the next seed
     if (scene && !restarting && scene->time >= scenario.duration - 1e-6) {
@@ -169,9 +182,9 @@ int serve(const Context& ctx, const ServeArgs& args) {
   bridge.stop();
   const mr::BridgeStats s = bridge.stats();
   std::printf("serve: done: %ld state, %ld overlay, %ld clouds, %ld retained messages sent; %ld connects; "
-              "%ld parameter edits, %ld commands, %ld headset poses received; %ld rejected\n",
+              "%ld parameter edits, %ld commands, %ld headset poses received (%ld as the participant's face); %ld rejected\n",
               s.state_sent, s.overlay_sent, s.clouds_sent, s.retained_sent, s.connects, edits_applied, commands, poses,
-              s.rejected);
+              faces, s.rejected);
   if (!ever_connected) {
     std::fprintf(stderr, "error: never connected to the broker at %s\n", settings.server_uri().c_str());
     return kFailed;

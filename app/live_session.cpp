@@ -40,6 +40,11 @@ void LiveSession::press(const OperatorInput& op) {
   wake_.notify_all();
 }
 
+void LiveSession::add_face(const FaceDetection& face) {
+  std::lock_guard lock(mutex_);
+  face_queue_.push_back(face);
+}
+
 void LiveSession::restart(const Scenario& scenario, std::uint64_t seed) {
   std::lock_guard lock(mutex_);
   restart_ = std::pair{scenario, seed};
@@ -60,11 +65,13 @@ void LiveSession::run() {
     // 1. what the GUI and the network asked for, between ticks
     std::deque<std::pair<Params, int>> params;
     std::deque<OperatorInput> presses;
+    std::vector<FaceDetection> faces;
     std::optional<std::pair<Scenario, std::uint64_t>> restart;
     {
       std::lock_guard lock(mutex_);
       params.swap(param_queue_);
       presses.swap(operator_queue_);
+      faces.swap(face_queue_);
       restart.swap(restart_);
     }
     for (auto& [p, revision] : params) {
@@ -83,6 +90,7 @@ void LiveSession::run() {
       next = Clock::now();
     }
     for (const auto& op : presses) session_->press(op);
+    for (const auto& f : faces) session_->add_face(f);
 
     if (paused_ || session_->finished()) {
       std::unique_lock lock(mutex_);

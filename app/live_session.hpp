@@ -28,6 +28,8 @@ class LiveSession {
   int set_params(const Params& params);
   /// The operator's buttons, queued and passed to the behaviour at the next tick.
   void press(const OperatorInput& op);
+  /// A face from outside the robot's sensors (Session::add_face), queued for the next tick.
+  void add_face(const FaceDetection& face);
   /// Starts the scenario again (new seed, other scenario) with the current parameters.
   void restart(const Scenario& scenario, std::uint64_t seed);
   void set_paused(bool paused);
@@ -47,6 +49,7 @@ class LiveSession {
   ScenePtr scene_;
   std::deque<std::pair<Params, int>> param_queue_;
   std::deque<OperatorInput> operator_queue_;
+  std::vector<FaceDetection> face_queue_;
   std::optional<std::pair<Scenario, std::uint64_t>> restart_;
   Params params_;
   std::filesystem::path bt_directory_;

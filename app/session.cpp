@@ -19,6 +19,11 @@ Session::Session(const RobotModel& model, const Params& params, const Scenario& 
 
 const SensorBatch& Session::tick() {
   batch_ = world_->advance(world_->now() + tick_period());
+  for (FaceDetection& f : pending_faces_) {
+    f.stamp = f.arrival = world_->now();
+    batch_.faces.push_back(f);
+  }
+  pending_faces_.clear();
   const SensorBatch& batch = batch_;
   // the object the robot carries (the Source's grasp state)
   std::optional<Iso3> carried;
@@ -29,6 +34,8 @@ const SensorBatch& Session::tick() {
   if (!commands.empty()) world_->send(commands);
   return batch_;
 }
+
+void Session::add_face(const FaceDetection& face) { pending_faces_.push_back(face); }
 
 void Session::press(const OperatorInput& op) {
   pending_.start |= op.start;

@@ -32,6 +32,9 @@ class Session {
   /// The operator's buttons (start / trigger, emergency stop, release): they act through the
   /// behaviour at the next tick, like the thesis's remote. Presses between ticks add up.
   void press(const OperatorInput& op);
+  /// A face seen by another sensor than the robot's (a participant's headset): delivered with the
+  /// next tick's sensors, stamped with that tick's time, like a face detection.
+  void add_face(const FaceDetection& face);
 
   const SimWorld& world() const { return *world_; }
   const HandoverStack& stack() const { return stack_; }
@@ -49,6 +52,7 @@ class Session {
   HandoverStack stack_;
   SensorBatch batch_;
   OperatorInput pending_;
+  std::vector<FaceDetection> pending_faces_;
   int revision_ = 0;
 };
 

@@ -15,6 +15,7 @@ tls:
   key_file: ""
   verify: true
 keepalive: 10
+participant_distance: 0.5  # [m] a headset this close to the tracked person is theirs (its pose: the face)
 backoff_min: 0.25
 backoff_max: 5
 paho_buffer: 4096

@@ -671,4 +671,19 @@ Incoming IncomingValidator::decode_pose(const std::string& topic, const std::str
   return out;
 }
 
+std::optional<FaceDetection> participant_face(const HeadsetPose& pose, const Scene& scene, double max_distance,
+                                              Seconds stamp) {
+  if (!scene.person.floor_position) return std::nullopt;
+  const Iso3 in_base = scene.base_pose.inverse() * pose.pose;
+  const Eigen::Vector2d floor = in_base.translation().head<2>();
+  if ((floor - *scene.person.floor_position).norm() > max_distance) return std::nullopt;
+  FaceDetection f;
+  f.stamp = f.arrival = stamp;
+  f.position = in_base.translation();
+  const Vec3 gaze = pose.gaze ? Vec3(scene.base_pose.linear().transpose() * *pose.gaze) : Vec3(-in_base.linear().col(2));
+  f.gaze = gaze.norm() > 1e-9 ? Vec3(gaze.normalized()) : Vec3::UnitX();
+  f.confidence = 1.0f;
+  return f;
+}
+
 }  // namespace hs::mr

@@ -472,6 +472,57 @@ TEST(MrServe, StreamsTheSimulatorHeadless) {
 }
 
 // A studio that dies without a goodbye: the broker publishes its last will (status offline, lost).
+// A participant's headset (config/mqtt/acl: each headset publishes its own pose) at the person the
+// robot tracks becomes the face the robot looks at: the streamed state's face is the headset's.
+TEST(MrServe, AParticipantsHeadsetIsThePersonsFace) {
+  MosquittoBroker broker;
+  TestClient observer(broker, "experimenter", "observer");
+  observer.subscribe(kTopics.state());
+  TestClient headset(broker, "participant", "hl2");
+  ::setenv("HS_MQTT_PASSWORD", broker.password("studio").c_str(), 1);
+  const std::string cmd = std::string(HS_EXE) + " serve --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) +
+                          " --site lab --robot-id floka --duration 12 --http-port 0 2>&1";
+  std::string output;
+  int status = -1;
+  std::thread run([&] {
+    FILE* p = ::popen(cmd.c_str(), "r");
+    char buf[512];
+    while (p && std::fgets(buf, sizeof buf, p)) output += buf;
+    status = p ? ::pclose(p) : -1;
+  });
+  // where the robot sees the person's face (the simulated camera's), newest first
+  const double headset_height = 1.93;  // taller than any simulated face
+  const auto camera_face = [&]() -> std::optional<json> {
+    const auto states = observer.messages(kTopics.state());
+    for (auto m = states.rbegin(); m != states.rend(); ++m) {
+      const json j = json::parse(m->payload);
+      if (j.contains("face") && j.at("face").is_array() && std::abs(j.at("face")[2].get<double>() - headset_height) > 0.01)
+        return j.at("face");
+    }
+    return std::nullopt;
+  };
+  ASSERT_TRUE(wait_until([&] { return camera_face().has_value(); })) << output;
+  // the headset follows the person (as one worn would), at 20 Hz, until its height is the state's face
+  bool seen = false;
+  for (int i = 0; i < 200 && !seen; ++i) {
+    const json at = *camera_face();
+    headset.publish(kTopics.headset_pose("hl2"), json{{"v", 1}, {"t", 0.05 * i}, {"frame", "world"},
+                                                      {"p", {at[0], at[1], headset_height}}, {"q", {0, 0, 0, 1}}}.dump());
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const auto& m : observer.messages(kTopics.state())) {
+      const json j = json::parse(m.payload);
+      if (j.contains("face") && j.at("face").is_array() && std::abs(j.at("face")[2].get<double>() - headset_height) < 0.01)
+        seen = true;
+    }
+  }
+  run.join();
+  ::unsetenv("HS_MQTT_PASSWORD");
+  EXPECT_TRUE(seen) << "the state's face is the headset's";
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("headset 'hl2' is at the tracked person"), std::string::npos) << output;
+  EXPECT_EQ(output.find("(0 as the participant's face)"), std::string::npos) << output;
+}
+
 TEST(MrServe, TheLastWillMarksAKilledStudioOffline) {
   MosquittoBroker broker;
   TestClient observer(broker, "experimenter", "observer");

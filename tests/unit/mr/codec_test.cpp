@@ -356,6 +356,28 @@ TEST_F(MrIncoming, HeadsetPosesAreCheckedAndExpressedInTheWorldFrame) {
 
 // ---- queues, settings, HTTP ---------------------------------------------------------------------
 
+TEST(MrParticipant, TheHeadsetAtTheTrackedPersonIsTheirFace) {
+  Scene scene;
+  scene.base_pose = make_pose({0.5, 0.0, 0.0}, {0, 0, 0});  // the robot stands 0.5 m along world x
+  scene.person.floor_position = Eigen::Vector2d(1.2, 0.2);   // tracked, base frame
+  HeadsetPose pose;
+  pose.headset = "hl2";
+  pose.pose = make_pose({1.75, 0.25, 1.6}, {0, 0, 0});  // world: 1.25 m in front of the base
+  const auto face = participant_face(pose, scene, 0.5, 3.0);
+  ASSERT_TRUE(face);
+  expect_near(face->position, {1.25, 0.25, 1.6}, 1e-9);  // in the base frame
+  expect_near(face->gaze, {0, 0, -1}, 1e-9);             // no gaze sent: the headset's forward (-z)
+  EXPECT_DOUBLE_EQ(face->stamp, 3.0);
+  pose.gaze = Vec3(-1, 0, 0);
+  expect_near(participant_face(pose, scene, 0.5, 3.0)->gaze, {-1, 0, 0}, 1e-9);
+  // an experimenter's headset across the room, or nobody tracked: no face
+  pose.pose = make_pose({3.5, -1.5, 1.7}, {0, 0, 0});
+  EXPECT_FALSE(participant_face(pose, scene, 0.5, 3.0));
+  pose.pose = make_pose({1.75, 0.25, 1.6}, {0, 0, 0});
+  scene.person.floor_position.reset();
+  EXPECT_FALSE(participant_face(pose, scene, 0.5, 3.0));
+}
+
 TEST(MrPublishQueues, DropOldestPerTopicAndServeSmallBeforeBulk) {
   PublishQueues q;
   using Lane = PublishQueues::Lane;

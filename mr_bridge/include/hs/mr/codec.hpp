@@ -145,6 +145,14 @@ struct HeadsetPose {
   Iso3 pose = Iso3::Identity();  ///< in world
   std::optional<Vec3> gaze;      ///< unit, world
 };
+/// The participant's face from a headset pose: when the headset is within `max_distance` (floor
+/// plane) of the person the robot tracks (Scene::person.floor_position), the face detection it makes
+/// — the wearer's eyes in the robot base frame, looking along the reported gaze (else the headset's
+/// forward axis, -z in its GL convention), stamped `stamp` (the session's time). Nothing for an
+/// experimenter's headset elsewhere in the room, or while nobody is tracked.
+std::optional<FaceDetection> participant_face(const HeadsetPose& pose, const Scene& scene, double max_distance,
+                                              Seconds stamp);
+
 /// Why a message was refused: the topic and the problem (one log line).
 struct Rejection {
   std::string topic, problem;

@@ -94,6 +94,7 @@ struct MqttSettings {
   int paho_buffer = 4096;      // Paho's message buffer (its default of 100 overflows: MQTT error -12)
   int max_inflight = 64;       // messages handed to Paho and not yet written
   int queue_depth = 8;         // per topic, drop-oldest (cloud: this many chunks times 8)
+  double participant_distance = 0.5;  // [m] a headset this close (floor plane) to the tracked person is theirs
   RateSettings rates;
   CloudOptions cloud;
   IncomingLimits incoming;
@@ -116,6 +117,8 @@ struct MqttSettings {
     v(s.paho_buffer, {.name = "paho_buffer", .unit = "1", .min = 100, .max = 1000000, .doc = "Paho's message buffer"});
     v(s.max_inflight, {.name = "max_inflight", .unit = "1", .min = 4, .max = 65535, .doc = "messages in Paho at most"});
     v(s.queue_depth, {.name = "queue_depth", .unit = "1", .min = 1, .max = 1000, .doc = "messages per topic queue"});
+    v(s.participant_distance, {.name = "participant_distance", .unit = "m", .min = 0, .max = 5,
+                               .doc = "a headset this close to the tracked person (floor plane) is theirs: its pose is the face the robot looks at"});
     v.group("rates", s.rates);
     v.group("cloud", s.cloud);
     v.group("incoming", s.incoming);
