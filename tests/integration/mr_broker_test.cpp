@@ -424,6 +424,42 @@ TEST(MrBroker, OnlyTheOperatorMayChangeParametersOrSendCommands) {
 }
 
 #ifdef HS_EXE
+/// `handover-studio serve` streaming the simulator to `broker` for `seconds`, run in a thread of
+/// its own (the studio's password through client.yaml's password_env); join() waits for its end.
+class ServeRun {
+ public:
+  ServeRun(const MosquittoBroker& broker, int seconds) {
+    ::setenv("HS_MQTT_PASSWORD", broker.password("studio").c_str(), 1);
+    const std::string cmd = std::string(HS_EXE) + " serve --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) +
+                            " --site lab --robot-id floka --duration " + std::to_string(seconds) + " --http-port 0 2>&1";
+    thread_ = std::thread([this, cmd] {
+      FILE* p = ::popen(cmd.c_str(), "r");
+      char buf[512];
+      while (p && std::fgets(buf, sizeof buf, p)) {
+        std::lock_guard lock(mutex_);
+        output_ += buf;
+      }
+      status_ = p ? ::pclose(p) : -1;
+    });
+  }
+  ~ServeRun() { join(); }
+  void join() {
+    if (thread_.joinable()) thread_.join();
+    ::unsetenv("HS_MQTT_PASSWORD");
+  }
+  std::string output() const {
+    std::lock_guard lock(mutex_);
+    return output_;
+  }
+  int status() const { return status_; }
+
+ private:
+  mutable std::mutex mutex_;
+  std::string output_;
+  std::atomic<int> status_{-1};
+  std::thread thread_;
+};
+
 // `handover-studio serve` as a user runs it: streams the simulator, serves the URDF over HTTP,
 // applies an operator's edit with a new revision, stops cleanly after --duration.
 TEST(MrServe, StreamsTheSimulatorHeadless) {
@@ -431,17 +467,7 @@ TEST(MrServe, StreamsTheSimulatorHeadless) {
   TestClient observer(broker, "experimenter", "observer");
   observer.subscribe(kTopics.root() + "/#");
   TestClient op(broker, "operator", "operator-console");
-  ::setenv("HS_MQTT_PASSWORD", broker.password("studio").c_str(), 1);  // client.yaml: password_env
-  const std::string cmd = std::string(HS_EXE) + " serve --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) +
-                          " --site lab --robot-id floka --duration 10 --http-port 0 2>&1";
-  std::string output;
-  int status = -1;
-  std::thread run([&] {
-    FILE* p = ::popen(cmd.c_str(), "r");
-    char buf[512];
-    while (p && std::fgets(buf, sizeof buf, p)) output += buf;
-    status = p ? ::pclose(p) : -1;
-  });
+  ServeRun serve(broker, 10);
   const bool streaming = wait_until([&] { return observer.count(kTopics.state()) >= 10 && observer.count(kTopics.description()); });
   if (streaming) {
     // the URDF behind the description's URL
@@ -460,10 +486,10 @@ TEST(MrServe, StreamsTheSimulatorHeadless) {
     const auto ps = observer.messages(kTopics.params());
     EXPECT_DOUBLE_EQ(json::parse(ps.back().payload).at("changed").at("transfer.force.threshold").get<double>(), 0.3);
   }
-  run.join();
-  ::unsetenv("HS_MQTT_PASSWORD");
+  serve.join();
+  const std::string output = serve.output();
   ASSERT_TRUE(streaming) << output << broker.log();
-  EXPECT_EQ(status, 0) << output;
+  EXPECT_EQ(serve.status(), 0) << output;
   EXPECT_NE(output.find("serve: done"), std::string::npos) << output;
   EXPECT_NE(output.find("1 parameter edits"), std::string::npos) << output;
   const auto status_msgs = observer.messages(kTopics.status());
@@ -479,17 +505,7 @@ TEST(MrServe, AParticipantsHeadsetIsThePersonsFace) {
   TestClient observer(broker, "experimenter", "observer");
   observer.subscribe(kTopics.state());
   TestClient headset(broker, "participant", "hl2");
-  ::setenv("HS_MQTT_PASSWORD", broker.password("studio").c_str(), 1);
-  const std::string cmd = std::string(HS_EXE) + " serve --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) +
-                          " --site lab --robot-id floka --duration 12 --http-port 0 2>&1";
-  std::string output;
-  int status = -1;
-  std::thread run([&] {
-    FILE* p = ::popen(cmd.c_str(), "r");
-    char buf[512];
-    while (p && std::fgets(buf, sizeof buf, p)) output += buf;
-    status = p ? ::pclose(p) : -1;
-  });
+  ServeRun serve(broker, 12);
   // where the robot sees the person's face (the simulated camera's), newest first
   const double headset_height = 1.93;  // taller than any simulated face
   const auto camera_face = [&]() -> std::optional<json> {
@@ -501,7 +517,7 @@ TEST(MrServe, AParticipantsHeadsetIsThePersonsFace) {
     }
     return std::nullopt;
   };
-  ASSERT_TRUE(wait_until([&] { return camera_face().has_value(); })) << output;
+  ASSERT_TRUE(wait_until([&] { return camera_face().has_value(); })) << serve.output();
   // the headset follows the person (as one worn would), at 20 Hz, until its height is the state's face
   bool seen = false;
   for (int i = 0; i < 200 && !seen; ++i) {
@@ -515,10 +531,10 @@ TEST(MrServe, AParticipantsHeadsetIsThePersonsFace) {
         seen = true;
     }
   }
-  run.join();
-  ::unsetenv("HS_MQTT_PASSWORD");
+  serve.join();
+  const std::string output = serve.output();
   EXPECT_TRUE(seen) << "the state's face is the headset's";
-  EXPECT_EQ(status, 0) << output;
+  EXPECT_EQ(serve.status(), 0) << output;
   EXPECT_NE(output.find("headset 'hl2' is at the tracked person"), std::string::npos) << output;
   EXPECT_EQ(output.find("(0 as the participant's face)"), std::string::npos) << output;
 }
