@@ -8,6 +8,7 @@ add_executable(handover-studio
   cmd_snapshot.cpp
   session.cpp
   live_session.cpp
+  stream.cpp
   gui.cpp
   eval_common.cpp
   cmd_eval_tracking.cpp

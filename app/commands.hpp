@@ -73,6 +73,11 @@ struct GuiArgs {
   long frames = 0;                     ///< > 0: run this many frames, then report and exit (smoke test)
   std::filesystem::path screenshot;    ///< with frames: save the last frame here, fail when blank
   std::vector<std::pair<std::string, std::string>> set;  ///< with frames: parameter edits half way
+  /// Streams to headsets and tools as `serve` does when a broker is given (stream.hpp).
+  std::string mqtt_url;
+  std::filesystem::path mqtt_config = "config/mqtt/client.yaml";
+  std::string site = "lab", robot_id = "floka";
+  std::optional<int> http_port;
 };
 int gui(const Context& ctx, const GuiArgs& args);
 

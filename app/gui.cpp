@@ -3,6 +3,7 @@
 // responsive whatever the stack does.
 #include "commands.hpp"
 #include "live_session.hpp"
+#include "stream.hpp"
 
 #include "hs/params/yaml.hpp"
 #include "hs/viz/renderer.hpp"
@@ -50,6 +51,8 @@ class ParamPanel {
     edit_ = p;
     changed_ = true;
   }
+  /// Follows an edit that already reached the session (an operator's over MQTT): no new change.
+  void follow(const Params& p) { edit_ = p; }
 
   void draw() {
     ImGui::InputTextWithHint("##search", "search parameters", &filter_);
@@ -297,6 +300,20 @@ int gui(const Context& ctx, const GuiArgs& args) {
 
     LiveSession live(model, ctx.params, scenario, seed, ctx.resolve(ctx.params.motion.bt.directory));
     ParamPanel panel(ctx.registry, ctx.params);
+    // with a broker: the same stream as `serve` (headsets, tools, the operator's edits and commands)
+    std::unique_ptr<Stream> stream;
+    if (!args.mqtt_url.empty()) {
+      stream = std::make_unique<Stream>(ctx, model,
+                                        StreamOptions{.mqtt_url = args.mqtt_url,
+                                                      .mqtt_config = args.mqtt_config,
+                                                      .site = args.site,
+                                                      .robot_id = args.robot_id,
+                                                      .http_port = args.http_port,
+                                                      .who = "gui"},
+                                        ctx.params, "sim:" + scenario.name);
+      stream->start(live);
+      std::printf("gui: streaming to %s on %s/\n", stream->settings().server_uri().c_str(), stream->topics().root().c_str());
+    }
     viz::Orbit orbit;
     viz::RenderOptions options;
     viz::CameraPreset preset = viz::CameraPreset::kOperator;
@@ -339,7 +356,13 @@ int gui(const Context& ctx, const GuiArgs& args) {
         }
         smoke_set = true;
       }
-      if (panel.take_change()) pending_revision = live.set_params(panel.params());
+      if (panel.take_change()) {
+        pending_revision = live.set_params(panel.params());
+        if (stream) stream->local_edit(panel.params(), pending_revision);
+      }
+      if (stream) {
+        if (const auto edited = stream->step(live)) panel.follow(*edited);
+      }
 
       const ScenePtr scene = live.scene();
       history.add(*scene);
@@ -383,6 +406,11 @@ int gui(const Context& ctx, const GuiArgs& args) {
       ImGui::Begin("Source");
       ImGui::Text("%s", scene->source.c_str());
       ImGui::Text("t = %.2f s   tick %.2f ms   %s", scene->time, live.tick_ms(), live.paused() ? "paused" : "running");
+      if (stream) {
+        const mr::BridgeStats st = stream->stats();
+        ImGui::TextColored(st.connected ? ImVec4(0.4f, 0.9f, 0.4f, 1) : ImVec4(0.95f, 0.4f, 0.3f, 1), "MQTT %s %s: %ld state sent",
+                           stream->settings().server_uri().c_str(), st.connected ? "connected" : "NOT CONNECTED", st.state_sent);
+      }
       std::vector<const char*> names;
       for (const auto& t : tasks) names.push_back(t.name.c_str());
       if (!names.empty()) ImGui::Combo("task", &task_index, names.data(), static_cast<int>(names.size()));
@@ -394,6 +422,7 @@ int gui(const Context& ctx, const GuiArgs& args) {
         if (!tasks.empty()) scenario = tasks[static_cast<std::size_t>(task_index)];
         scenario.persona = static_cast<PersonaChoice>(persona);
         live.restart(scenario, seed);
+        if (stream) stream->set_source("sim:" + scenario.name);
         history.clear();
       }
       ImGui::SameLine();
@@ -493,6 +522,10 @@ int gui(const Context& ctx, const GuiArgs& args) {
                     sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)], renderer.gl_description().c_str(),
                     live.applied_revision());
       }
+    }
+    if (stream) {
+      stream->stop();
+      std::printf("gui: stream done: %s\n", stream->summary().c_str());
     }
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();

@@ -113,6 +113,15 @@ int main(int argc, char** argv) {
   gui_cmd->add_option("--screenshot", gui_shot, "with --frames: save the last frame, fail when it is blank");
   gui_cmd->add_option("--set", gui_set, "with --frames: NAME=VALUE parameter edit made through the panel half way");
   gui_cmd->add_flag("!--no-vsync", gargs.vsync, "do not wait for the display's refresh");
+  std::string gui_mqtt_config = gargs.mqtt_config.string();
+  int gui_http_port = 0;
+  gui_cmd->add_option("--mqtt", gargs.mqtt_url, "also stream to this broker as serve does: mqtt://HOST:PORT (mqtts:// for TLS)");
+  gui_cmd->add_option("--mqtt-config", gui_mqtt_config, "with --mqtt: connection settings (user, password, TLS, HTTP)")
+      ->capture_default_str();
+  gui_cmd->add_option("--site", gargs.site, "with --mqtt: site name (a topic level)")->capture_default_str();
+  gui_cmd->add_option("--robot-id", gargs.robot_id, "with --mqtt: robot name (a topic level)")->capture_default_str();
+  auto* o_gui_http = gui_cmd->add_option("--http-port", gui_http_port, "with --mqtt: HTTP asset port (0: any free port)")
+                         ->check(CLI::Range(0, 65535));
 
   // predict
   auto* pred_cmd = cli.add_subcommand("predict", "run the OTP predictor offline on a CSV of hand positions");
@@ -289,6 +298,8 @@ int main(int argc, char** argv) {
     if (*gui_cmd || cli.get_subcommands().empty()) {
       gargs.scenario = gui_scenario;
       gargs.screenshot = gui_shot;
+      gargs.mqtt_config = gui_mqtt_config;
+      if (*o_gui_http) gargs.http_port = gui_http_port;
       if (*o_gui_seed) gargs.seed = gui_seed;
       for (const auto& kv : gui_set) {
         const auto eq = kv.find('=');

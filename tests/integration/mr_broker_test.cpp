@@ -424,14 +424,16 @@ TEST(MrBroker, OnlyTheOperatorMayChangeParametersOrSendCommands) {
 }
 
 #ifdef HS_EXE
-/// `handover-studio serve` streaming the simulator to `broker` for `seconds`, run in a thread of
-/// its own (the studio's password through client.yaml's password_env); join() waits for its end.
+/// `handover-studio serve` streaming the simulator to `broker` for `seconds` (or another command
+/// line that streams to it), run in a thread of its own (the studio's password through
+/// client.yaml's password_env); join() waits for its end.
 class ServeRun {
  public:
-  ServeRun(const MosquittoBroker& broker, int seconds) {
+  ServeRun(const MosquittoBroker& broker, int seconds)
+      : ServeRun(broker, std::string(HS_EXE) + " serve --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) +
+                             " --site lab --robot-id floka --duration " + std::to_string(seconds) + " --http-port 0 2>&1") {}
+  ServeRun(const MosquittoBroker& broker, const std::string& cmd) {
     ::setenv("HS_MQTT_PASSWORD", broker.password("studio").c_str(), 1);
-    const std::string cmd = std::string(HS_EXE) + " serve --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) +
-                            " --site lab --robot-id floka --duration " + std::to_string(seconds) + " --http-port 0 2>&1";
     thread_ = std::thread([this, cmd] {
       FILE* p = ::popen(cmd.c_str(), "r");
       char buf[512];
@@ -538,6 +540,39 @@ TEST(MrServe, AParticipantsHeadsetIsThePersonsFace) {
   EXPECT_NE(output.find("headset 'hl2' is at the tracked person"), std::string::npos) << output;
   EXPECT_EQ(output.find("(0 as the participant's face)"), std::string::npos) << output;
 }
+
+#ifdef HS_XVFB_RUN
+// The studio window streams like serve when it is given a broker: headsets get the state at its
+// rate however slowly the window draws (llvmpipe here), and an operator's edit over MQTT reaches
+// the session and the window's parameter panel.
+TEST(MrGui, TheStudioWindowStreamsWhenGivenABroker) {
+  MosquittoBroker broker;
+  TestClient observer(broker, "experimenter", "observer");
+  observer.subscribe(kTopics.root() + "/#");
+  TestClient op(broker, "operator", "operator-console");
+  ServeRun gui(broker, std::string(HS_XVFB_RUN) + " -a -s '-screen 0 800x600x24' " + HS_EXE +
+                           " gui --frames 120 --width 800 --height 600 --no-vsync --mqtt mqtt://127.0.0.1:" +
+                           std::to_string(broker.port()) + " --site lab --robot-id floka --http-port 0 2>&1");
+  const bool streaming = wait_until([&] { return observer.count(kTopics.state()) >= 10 && observer.count(kTopics.description()); });
+  if (streaming) {
+    op.publish(kTopics.params_set(), R"({"v":1,"t":1,"id":"g1","set":{"transfer.force.threshold":0.31}})");
+    EXPECT_TRUE(wait_until([&] {
+      const auto ps = observer.messages(kTopics.params());
+      return !ps.empty() && json::parse(ps.back().payload).at("revision") == 1;
+    })) << gui.output();
+  }
+  gui.join();
+  const std::string output = gui.output();
+  ASSERT_TRUE(streaming) << output << broker.log();
+  EXPECT_EQ(gui.status(), 0) << output;
+  EXPECT_NE(output.find("gui: streaming to tcp://127.0.0.1:"), std::string::npos) << output;
+  EXPECT_NE(output.find("1 parameter edits"), std::string::npos) << output;
+  EXPECT_NE(output.find("parameter revision 1"), std::string::npos) << "the session got the edit\n" << output;
+  const auto status_msgs = observer.messages(kTopics.status());
+  ASSERT_FALSE(status_msgs.empty());
+  EXPECT_EQ(json::parse(status_msgs.back().payload).at("state"), "offline");
+}
+#endif
 
 TEST(MrServe, TheLastWillMarksAKilledStudioOffline) {
   MosquittoBroker broker;
