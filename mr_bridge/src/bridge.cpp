@@ -3,8 +3,16 @@
 #include <mqtt/async_client.h>
 #include <spdlog/spdlog.h>
 
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <chrono>
+#include <set>
 
 namespace hs::mr {
 
@@ -85,6 +93,7 @@ void MqttBridge::start() {
   if (started_) return;
   started_ = true;
   thread_ = std::thread([this] { run(); });
+  cloud_thread_ = std::thread([this] { run_clouds(); });
 }
 
 void MqttBridge::stop() {
@@ -93,6 +102,7 @@ void MqttBridge::stop() {
   stop_ = true;
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (cloud_thread_.joinable()) cloud_thread_.join();
 }
 
 void MqttBridge::offer(ScenePtr scene) {
@@ -218,6 +228,49 @@ void MqttBridge::on_message(const std::string& topic, const std::string& payload
   }
 }
 
+namespace {
+
+// This process's TCP sockets connected to `port` (file descriptors).
+std::set<int> sockets_towards(int port) {
+  std::set<int> out;
+  DIR* dir = ::opendir("/proc/self/fd");
+  if (!dir) return out;
+  while (const dirent* e = ::readdir(dir)) {
+    char* end = nullptr;
+    const long fd = std::strtol(e->d_name, &end, 10);
+    if (end == e->d_name || *end != '\0') continue;
+    struct stat st {};
+    if (::fstat(static_cast<int>(fd), &st) != 0 || !S_ISSOCK(st.st_mode)) continue;
+    int type = 0;
+    socklen_t len = sizeof type;
+    if (::getsockopt(static_cast<int>(fd), SOL_SOCKET, SO_TYPE, &type, &len) != 0 || type != SOCK_STREAM) continue;
+    sockaddr_storage peer{};
+    socklen_t plen = sizeof peer;
+    if (::getpeername(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&peer), &plen) != 0) continue;
+    int peer_port = -1;
+    if (peer.ss_family == AF_INET) peer_port = ntohs(reinterpret_cast<const sockaddr_in*>(&peer)->sin_port);
+    else if (peer.ss_family == AF_INET6) peer_port = ntohs(reinterpret_cast<const sockaddr_in6*>(&peer)->sin6_port);
+    if (peer_port == port) out.insert(static_cast<int>(fd));
+  }
+  ::closedir(dir);
+  return out;
+}
+
+// Paho C (Debian's 1.3) leaves Nagle's algorithm on its socket and has no option for it
+// (eclipse-paho/paho.mqtt.c#530): a small state message written after a cloud's chunks then waits
+// for the broker's delayed ACK, 30-40 ms. Sets TCP_NODELAY on the sockets to `port` that are not in
+// `before` (the connection Paho just opened; other clients of the process are left alone);
+// returns how many.
+int disable_nagle_on_new(int port, const std::set<int>& before) {
+  int count = 0;
+  const int one = 1;
+  for (int fd : sockets_towards(port))
+    if (!before.count(fd) && ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one) == 0) ++count;
+  return count;
+}
+
+}  // namespace
+
 // ---- the I/O thread -----------------------------------------------------------------------------
 
 bool MqttBridge::connect_once() {
@@ -259,9 +312,12 @@ bool MqttBridge::connect_once() {
     opts.set_ssl(std::move(ssl));
   }
   try {
+    const std::set<int> before = sockets_towards(settings_.port);
     auto tok = client->connect(opts);
     if (!tok->wait_for(std::chrono::milliseconds(static_cast<long>(settings_.connect_timeout * 1000) + 500)))
       throw mqtt::exception(MQTTASYNC_FAILURE, "connect timed out");
+    if (disable_nagle_on_new(settings_.port, before) == 0)
+      log(LogLevel::kDebug, "mqtt: found no new socket to port " + std::to_string(settings_.port) + " to set TCP_NODELAY on");
     const int qos_in = 1;
     client->subscribe(topics_.params_set(), qos_in)->wait_for(std::chrono::seconds(5));
     client->subscribe(topics_.command(), qos_in)->wait_for(std::chrono::seconds(5));
@@ -293,33 +349,66 @@ void MqttBridge::on_connected() {
     if (topic != topics_.status()) queues_.push({topic, payload, 1, true}, PublishQueues::Lane::kControl, 4);
 }
 
-void MqttBridge::produce(const ScenePtr& scene, bool small, bool with_cloud) {
-  const double now = steady_now();
-  auto due = [now](double& next, double rate) {
-    if (rate <= 0 || now < next) return false;
-    const double period = 1.0 / rate;
-    next = std::max(next + period, now - period);  // keep the rate, never burst to catch up
-    return true;
-  };
-  const double wall = wall_now();
+namespace {
+
+// At `rate` per second: true when `next` is due at `now`, which moves it one period on (keeping the
+// rate, never bursting to catch up).
+bool due(double& next, double rate, double now) {
+  if (rate <= 0 || now < next) return false;
+  const double period = 1.0 / rate;
+  next = std::max(next + period, now - period);
+  return true;
+}
+
+}  // namespace
+
+void MqttBridge::produce(const ScenePtr& scene) {
+  const double now = steady_now(), wall = wall_now();
   const std::size_t depth = static_cast<std::size_t>(settings_.queue_depth);
-  std::vector<std::pair<OutMessage, PublishQueues::Lane>> out;
-  if (small && due(next_state_, settings_.rates.state))
-    out.push_back({{topics_.state(), encode_state(*scene, state_seq_++, wall), 0, false}, PublishQueues::Lane::kSmall});
-  if (small && due(next_overlay_, settings_.rates.overlay))
-    out.push_back({{topics_.overlay(), encode_overlay(*scene, wall), 0, false}, PublishQueues::Lane::kSmall});
-  if (with_cloud && scene->cloud && scene->cloud.get() != last_cloud_ && due(next_cloud_, settings_.rates.cloud)) {
+  std::vector<OutMessage> out;
+  if (due(next_state_, settings_.rates.state, now)) out.push_back({topics_.state(), encode_state(*scene, state_seq_++, wall), 0, false});
+  if (due(next_overlay_, settings_.rates.overlay, now)) out.push_back({topics_.overlay(), encode_overlay(*scene, wall), 0, false});
+  if (out.empty()) return;
+  std::lock_guard lock(mutex_);
+  for (auto& m : out) queues_.push(std::move(m), PublishQueues::Lane::kSmall, depth);
+}
+
+void MqttBridge::run_clouds() {
+  const std::size_t depth = static_cast<std::size_t>(settings_.queue_depth) * 8;
+  while (!stop_) {
+    ScenePtr scene;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(50), [&] {
+        return stop_.load() || (connected_ && scene_ && scene_->cloud && scene_->cloud.get() != last_cloud_);
+      });
+      if (stop_) return;
+      scene = scene_;
+    }
+    if (!connected_ || !scene || !scene->cloud || scene->cloud.get() == last_cloud_) continue;
+    if (!due(next_cloud_, settings_.rates.cloud, steady_now())) {
+      // not yet due (or clouds off): look again then, a newer cloud may have come by
+      const double wait = settings_.rates.cloud > 0 ? std::max(0.001, next_cloud_ - steady_now()) : 0.2;
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, std::chrono::duration<double>(wait), [&] { return stop_.load(); });
+      continue;
+    }
     last_cloud_ = scene->cloud.get();
     last_cloud_hold_ = scene->cloud;  // keeps the address unique while compared
     const auto points = decimate_cloud(*scene->cloud, scene->base_pose, settings_.cloud);
-    for (auto& chunk : encode_cloud(points, scene->cloud->stamp, wall, cloud_seq_++, settings_.cloud))
-      out.push_back({{topics_.cloud(), std::move(chunk), 0, false}, PublishQueues::Lane::kBulk});
-    std::lock_guard slock(stats_mutex_);
-    ++stats_.clouds_sent;
+    auto chunks = encode_cloud(points, scene->cloud->stamp, wall_now(), cloud_seq_++, settings_.cloud);
+    {
+      std::lock_guard lock(mutex_);
+      if (!connected_) continue;  // lost meanwhile: stale by the time it would go out
+      for (auto& chunk : chunks) queues_.push({topics_.cloud(), std::move(chunk), 0, false}, PublishQueues::Lane::kBulk, depth);
+      bulk_ready_ = true;
+    }
+    {
+      std::lock_guard slock(stats_mutex_);
+      ++stats_.clouds_sent;
+    }
+    wake_.notify_all();
   }
-  if (out.empty()) return;
-  std::lock_guard lock(mutex_);
-  for (auto& [m, lane] : out) queues_.push(std::move(m), lane, lane == PublishQueues::Lane::kBulk ? depth * 8 : depth);
 }
 
 void MqttBridge::drain() {
@@ -390,17 +479,18 @@ void MqttBridge::run() {
       std::lock_guard lock(mutex_);
       scene = scene_;
     }
-    const bool fresh = scene && scene != last_scene_;
-    if (fresh) produce(scene, true, false);
-    drain();
-    if (fresh) {  // the cloud after the small messages went out
-      produce(scene, false, true);
+    if (scene && scene != last_scene_) {
+      produce(scene);
       last_scene_ = scene;
-      drain();
     }
+    {
+      std::lock_guard lock(mutex_);
+      bulk_ready_ = false;
+    }
+    drain();
     std::unique_lock lock(mutex_);
     wake_.wait_for(lock, std::chrono::milliseconds(inflight_.empty() ? 20 : 2),
-                   [&] { return stop_.load() || lost_.load() || scene_ != last_scene_; });
+                   [&] { return stop_.load() || lost_.load() || scene_ != last_scene_ || bulk_ready_; });
   }
   // a clean exit: offline (retained), then disconnect
   if (client_ && !lost_) {

@@ -112,7 +112,10 @@ class MqttBridge {
   void run();
   bool connect_once();
   void on_connected();
-  void produce(const ScenePtr& scene, bool small, bool with_cloud);
+  // The state and overlay of a new Scene, at their rates (I/O thread).
+  void produce(const ScenePtr& scene);
+  // The cloud thread: the newest Scene's cloud, decimated and chunked, at its rate, while connected.
+  void run_clouds();
   void drain();
   void on_message(const std::string& topic, const std::string& payload, bool retained);
   void log(LogLevel level, const std::string& line) const;
@@ -132,13 +135,19 @@ class MqttBridge {
   std::string source_;
   PublishQueues queues_;
 
+  bool bulk_ready_ = false;  // the cloud thread queued chunks (guarded by mutex_)
+
   // I/O thread only
   ScenePtr last_scene_;
+  std::uint64_t state_seq_ = 0;
+  double next_state_ = 0, next_overlay_ = 0;
+
+  // cloud thread only: decimating and encoding a cloud takes milliseconds, off the I/O thread so
+  // that state and overlay never wait for it
   const PointCloud* last_cloud_ = nullptr;
   CloudPtr last_cloud_hold_;
-  std::uint64_t state_seq_ = 0;
   std::uint32_t cloud_seq_ = 0;
-  double next_state_ = 0, next_overlay_ = 0, next_cloud_ = 0;
+  double next_cloud_ = 0;
   std::vector<std::shared_ptr<mqtt::delivery_token>> inflight_;
   std::string last_connect_error_;
 
@@ -157,7 +166,7 @@ class MqttBridge {
   std::atomic<bool> stop_{false}, lost_{false}, connected_{false};
   bool started_ = false, stopped_ = false;
   std::unique_ptr<mqtt::async_client> client_;
-  std::thread thread_;
+  std::thread thread_, cloud_thread_;
 };
 
 }  // namespace hs::mr
