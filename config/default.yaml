@@ -361,4 +361,5 @@ behavior:
   torso_pitch_max: 0.07  # torso tilt, highest [rad] range -0.3..0.3 (live)
   torso_pitch_gain: 0.25  # torso tilt per metre of face height below the reference [rad/m] range 0..2 (live)
   face_reference_height: 1.6  # face height that needs no torso tilt [m] range 0.5..2.5 (live)
+  chest_below_face: 0.35  # the gaze's chest target: this far below the face (below face_reference_height while no face is seen) [m] range 0..1 (live)
   torso_rate: 10  # torso orientation commands while approaching [Hz] range 0.5..100 (live)

@@ -98,8 +98,11 @@ GazeTargets HandoverStack::gaze_targets(Seconds now, const VecX& q, const std::o
           track.stamp);
   }
   if (person_) {
-    const Vec3 chest(person_->position.x(), person_->position.y(), 0.72 * params_.behavior.face_reference_height);
-    t.set(GazeTargetKind::kPersonChest, face_ ? Vec3(face_->position - Vec3(0, 0, 0.35)) : chest, person_->stamp);
+    // below the face, or above the person track at the reference face height while no face is seen
+    const double below = params_.behavior.chest_below_face;
+    const Vec3 chest = face_ ? Vec3(face_->position - Vec3(0, 0, below))
+                             : Vec3(person_->position.x(), person_->position.y(), params_.behavior.face_reference_height - below);
+    t.set(GazeTargetKind::kPersonChest, chest, person_->stamp);
   }
   if (carried_object) t.set(GazeTargetKind::kObject, carried_object->translation(), now);
   else if (track.state == TrackState::kTracking) t.set(GazeTargetKind::kObject, track.position, track.stamp);

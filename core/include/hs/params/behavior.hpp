@@ -26,6 +26,7 @@ struct BehaviorParams {
   double torso_pitch_max = 0.07;       // [rad]
   double torso_pitch_gain = 0.25;      // [rad/m] tilt per metre of face height below the reference
   double face_reference_height = 1.6;  // [m] a face at this height: no tilt
+  double chest_below_face = 0.35;      // [m] the chest gaze target this far below the face (or the reference height)
   double torso_rate = 10.0;            // [Hz] torso orientation commands while approaching
 
   template <class S, class V>
@@ -60,6 +61,8 @@ struct BehaviorParams {
                            .doc = "torso tilt per metre of face height below the reference"});
     v(s.face_reference_height, {.name = "face_reference_height", .unit = "m", .min = 0.5, .max = 2.5, .live = true,
                                 .doc = "face height that needs no torso tilt"});
+    v(s.chest_below_face, {.name = "chest_below_face", .unit = "m", .min = 0, .max = 1, .live = true,
+                           .doc = "the gaze's chest target: this far below the face (below face_reference_height while no face is seen)"});
     v(s.torso_rate, {.name = "torso_rate", .unit = "Hz", .min = 0.5, .max = 100, .live = true,
                      .doc = "torso orientation commands while approaching"});
   }
