@@ -85,6 +85,19 @@ double EvaluationRecord::retreat_s() const {
   return span(transfer_end, retreat_end);
 }
 
+static Vec3 held_point(const SimWorld& world) {
+  // where the person's hand holds the object, or would hold it: the object's centre while the
+  // person has it, else the palm moved back by the grip offset the person keeps from the centre
+  // (6 cm above, 4 cm towards the body). The thesis's "human hand" is the tracked hand shifted by
+  // that offset, the same distance the visual trigger measures; the bare palm can never come
+  // within 4.5 cm of a robot hand that holds (or is to hold) the object at its handover frame.
+  const SimObjectState& object = world.object();
+  if (object.holder == ObjectHolder::kHuman) return object.pose.translation();
+  const SimHuman& human = world.human();
+  const Vec3& palm = human.body().palm[static_cast<std::size_t>(human.hand())];
+  return palm - (human.grip_point(object.pose) - object.pose.translation());
+}
+
 EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& params, const Trial& trial,
                                       const std::filesystem::path& bt_directory, const EvaluateLimits& limits) {
   EvaluationRecord r;
@@ -151,9 +164,7 @@ EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& par
       if (current->motion_start) {
         const int link = handover_links[static_cast<int>(session.motion().arm())];
         const Iso3 frame = model.relative_pose(session.perception().scene_builder().joint_positions(), link);
-        const HumanBody& body = world.human().body();
-        const Vec3& palm = body.palm[static_cast<std::size_t>(world.human().hand())];
-        const double d = (frame.translation() - palm).norm();
+        const double d = (frame.translation() - held_point(world)).norm();
         if (!(current->min_distance <= d)) current->min_distance = d;
         if (!current->close_time && d < limits.close_distance) current->close_time = now;
       }
@@ -207,8 +218,9 @@ EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& par
     r.reach_note = a->reach_note;
     if (a->transfer_end) r.final_trigger = a->last_trigger;
     if (a->arm) r.arm = *a->arm == Side::kRight ? "right" : "left";
-    // the reach ends when the hands meet, unless that only happened after the transfer was over
-    if (a->close_time && (!a->transfer_end || *a->close_time <= *a->transfer_end)) {
+    // the reach ends when the hands meet, or at the transfer's start when a trigger came first
+    // (the thesis's Transfer begins at d < 4.5 cm; a force trigger or a regrasp lies inside it)
+    if (a->close_time && (!a->transfer_entry || *a->close_time <= *a->transfer_entry)) {
       r.close_time = a->close_time;
       r.reach_end_by_palm = true;
     }

@@ -27,7 +27,7 @@ inline constexpr int kTrialOutcomeCount = 4;
 struct EvaluateLimits {
   Seconds max_duration = 40.0;    ///< [s] a trial never runs longer (nor longer than its scenario)
   Seconds settle = 2.0;           ///< [s] held / stopped this long, or this long after the person is done: over
-  double close_distance = 0.045;  ///< [m] handover frame to the person's palm: the reach ends (thesis 10.1.2)
+  double close_distance = 0.045;  ///< [m] handover frame to where the person holds (would hold) the object: the reach ends (thesis 10.1.2)
 };
 
 /// Why the trial loop stopped.
@@ -65,7 +65,7 @@ struct EvaluationRecord {
   /// simulated times; see docs/evaluation.md.
   std::optional<Seconds> base_reach_entry;  ///< the behaviour entered base_reach
   std::optional<Seconds> reach_start;       ///< the arm began to move: max(base_reach entry, the reach's start)
-  std::optional<Seconds> close_time;        ///< handover frame within close_distance of the palm (first time)
+  std::optional<Seconds> close_time;        ///< handover frame within close_distance of the held point (first time)
   std::optional<Seconds> transfer_entry;    ///< the first transition into transfer of the attempt
   std::optional<Seconds> transfer_end;      ///< transfer -> retreat, released / verified
   std::optional<Seconds> retreat_end;       ///< retreat -> idle, at_ready

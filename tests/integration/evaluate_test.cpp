@@ -98,6 +98,22 @@ TEST(Evaluate, ATrialIsDeterministicAndConsistent) {
   }
 }
 
+// The reach ends when the hands meet — the person's hand shifted by its grip on the object (the
+// object's centre while the person holds it) within 4.5 cm of the robot's handover frame — giving
+// and receiving alike, and not later than the transfer's start.
+TEST(Evaluate, TheReachEndsWhereTheHandsMeet) {
+  for (const char* task : {"task03_visual_give.yaml", "task04_visual_take.yaml"}) {
+    const EvaluationRecord r = run(task_trial(task, PersonaChoice::kSemi, 3));
+    SCOPED_TRACE(std::string(task) + ": " + r.reason);
+    ASSERT_EQ(r.outcome, TrialOutcome::kSuccess);
+    EXPECT_TRUE(r.reach_end_by_palm);
+    ASSERT_TRUE(r.close_time && r.transfer_entry);
+    EXPECT_LE(*r.close_time, *r.transfer_entry);
+    EXPECT_LT(r.min_palm_distance, EvaluateLimits{}.close_distance);
+    EXPECT_EQ(r.reach_end(), r.close_time);
+  }
+}
+
 TEST(Evaluate, ATrialStopsAtItsTimeLimit) {
   EvaluateLimits limits;
   limits.max_duration = 2.5;  // the person is still on the way: nothing can have changed hands
