@@ -109,7 +109,10 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
   }
   if (!handover && phase_ != HandoverPhase::kStopped && phase_ != HandoverPhase::kHeld) giving_ = in.robot_carries;
   d.track_hands = handover;
-  d.reach = handover && (in.onset || proactive_ || in.reach_base || in.reach_adapting);
+  // the arm holds while the hand closes or opens: following the tracked hand then (the robot's
+  // own fingers hide it, the track drifts by centimetres) pulls the grasp off the object; a
+  // regrasp goes back to adapt
+  d.reach = handover && phase_ != HandoverPhase::kTransfer && (in.onset || proactive_ || in.reach_base || in.reach_adapting);
   // the triggers are watched from the start of the reach (before it the torso may still turn)
   if (d.reach && !monitoring_) d.start_monitoring = monitoring_ = true;
   d.monitor = handover && monitoring_;

@@ -198,6 +198,8 @@ TEST(Behavior, RegraspGoesBackToTheAdaptionThenGivesUp) {
     d.in.trigger = TransitionCause::kVisual;
     ASSERT_TRUE(d.until(HandoverPhase::kTransfer, 0.1));
     d.in.trigger.reset();
+    d.tick();
+    EXPECT_FALSE(d.last.reach) << "the arm holds while the hand closes";
     d.in.regrasp = true;
     d.tick();
     d.in.regrasp = false;
