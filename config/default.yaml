@@ -105,6 +105,9 @@ sim:
     sway: 0.003  # hand sway while holding still [m] range 0..0.05
     meet_distance: 0.12  # a giver moves the object into a robot hand that stopped this close to it (0: never) [m] range 0..0.5
     patience: 20  # a person gives up after waiting this long [s] range 1..600
+    settled_speed: 0.05  # a robot hand slower than this looks stopped to the person [m/s] range 0..0.5
+    settled_time: 0.7  # the person meets a stopped robot hand, or steps in, after it stood this long [s] range 0..5
+    step_in_after: 1.5  # the person steps closer not before this long after the own reach ended [s] range 0..10
     retract_duration: 0.9  # hand retraction time [s] range 0.2..5
     mix_naive: 0.5  # weight of naive persons in a mix range 0..1
     mix_semi: 0.3  # weight of semi-experienced persons in a mix range 0..1
@@ -191,7 +194,7 @@ prediction:
     onset_search: 0.25  # reach start fitted within this much around its first estimate [s] range 0..1 (live)
     onset_samples: 3  # samples above onset_speed in a row range 1..30 (live)
     onset_min_rise: 0.04  # minimum hand travel towards the robot for an onset [m] range 0..0.5 (live)
-    presented_extent: 0.3  # a tracked hand this far out from the person's body, held still, counts as the onset [m] range 0.05..2 (live)
+    presented_extent: 0.3  # a tracked hand this far in front of the person, towards the robot, held still, counts as the onset [m] range 0.05..2 (live)
     presented_still: 0.04  # a presented hand stays within this of where it came to rest [m] range 0.005..0.3 (live)
     presented_time: 0.6  # a hand held out and still this long counts as the onset [s] range 0.05..10 (live)
     onset_moving_rise: 0.1  # hand travel needed for an onset when the hand was never seen at rest [m] range 0..1 (live)

@@ -217,6 +217,11 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     } else {
       robot_still_since_ = -1;
     }
+    if (robot_speed < p_.settled_speed) {
+      if (robot_settled_since_ < 0) robot_settled_since_ = t;
+    } else {
+      robot_settled_since_ = -1;
+    }
   }
   const Vec3 object_c = view.object.translation();
   const Vec3 grip_target = grip_point(view.object);
@@ -309,8 +314,10 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       // the robot's hand came out and stopped short of the handover (it cannot reach further):
       // step closer once, by the gap, as people do (not while the robot has not moved yet)
       const bool waiting = giver_ ? grip_ : !grip_;  // the object has not changed hands yet
-      const bool robot_stopped = robot_motion_onset_ >= 0 && robot_still_since_ >= 0 && t - robot_still_since_ >= 1.0;
-      if (!stepped_ && waiting && robot_stopped && t - phase_start_ > 2.5) {
+      // (a hand creeping at a few cm/s looks stopped from a metre away)
+      const bool robot_stopped =
+          robot_motion_onset_ >= 0 && robot_settled_since_ >= 0 && t - robot_settled_since_ >= p_.settled_time;
+      if (!stepped_ && waiting && robot_stopped && t - phase_start_ > p_.step_in_after) {
         const Vec3 gap = horizontal(robot_hand.handover.translation() - (giver_ ? object_c : palm_));
         const Vec3 towards = horizontal(view.robot_torso) - horizontal(body_.root);
         const double along = gap.dot(unit_or(towards, Vec3::Zero()));
@@ -326,11 +333,15 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         }
       }
       if (giver_) {
-        // the robot's hand came close and stopped a little short: bring the object into it, once,
+        // the robot's hand came close and stopped a little short: bring the object into it,
         // as people meet a partner's hand that waits (a gap of more than meet_distance: see the step)
         const Vec3 gap = robot_hand.handover.translation() - object_c;
-        if (!met_ && grip_ && !robot_holds && robot_stopped && gap.norm() < p_.meet_distance && gap.norm() > 0.02) {
-          met_ = true;
+        const bool stepping = stepped_ && t - walk_start_ < walk_duration_;  // the step moves the hand already
+        // again when the robot's hand moved off and stood still once more (a grasp that missed)
+        const bool again = last_meet_ < 0 || t - last_meet_ >= 2.0 * p_.settled_time;
+        if (again && !stepping && grip_ && !robot_holds && robot_stopped && gap.norm() < p_.meet_distance &&
+            gap.norm() > 0.02) {
+          last_meet_ = t;
           reach_to_ += gap;
         }
         // hold still (with sway); a pusher moves the object into the robot's hand
@@ -386,7 +397,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         // offer it again somewhere else
         truth_.phase = HumanPhase::kReoffer;
         truth_.reoffers++;
-        met_ = false;
+        last_meet_ = -1;
         const double lateral = rng_.chance(0.5) ? 0.12 : -0.12;
         truth_.planned_otp += lateral * body_.left() + Vec3(0, 0, 0.06);
         start_reach(t, truth_.planned_otp, 1.0);

@@ -85,7 +85,13 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
       still_at_ = position;
     }
     const auto person = perception.person();
-    const bool out = person && (position.head<2>() - *person).norm() >= p.presented_extent;
+    // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
+    // as far to the side) is no offer
+    bool out = false;
+    if (person) {
+      const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
+      out = towards.norm() > 1e-6 && (position.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
+    }
     presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
     if (presented_) latest_.integrated_otp = position;
     history_.push_back(latest_);

@@ -148,6 +148,29 @@ TEST(PresentedHand, AHandHeldOutBeforeTheReachCouldBeSeenCountsAsTheOnset) {
   EXPECT_GE(presented_runs, 3) << "of the four runs, the held-out hand was presented";
 }
 
+// A giver who stands and waits carries the object in front of the hip (18 cm forward, as far to
+// the side): that still hand is no offer, the stack waits for the reach. (Taken for one, measured
+// as a plain distance from the noisy person track, it sent the arm off to the hip in a third of
+// the receives.)
+TEST(PresentedHand, AnObjectCarriedAtTheHipIsNoOffer) {
+  Params params;
+  params.sim.human.reach_while_walking = 0.0;  // nobody reaches while walking in
+  int watched = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    test::StackSim sim("task03_visual_give.yaml", seed % 2 ? PersonaChoice::kNaive : PersonaChoice::kSemi, seed, params);
+    bool tracked_before_reach = false;
+    while (sim.world.now() < 15.0 && sim.world.human().truth().reach_start < 0) {
+      sim.tick();
+      tracked_before_reach |= sim.stack.prediction().initiated();
+      EXPECT_FALSE(sim.stack.prediction().presented())
+          << "seed " << seed << " at " << sim.world.now() << " s: the carried object taken for an offer";
+      if (sim.stack.prediction().presented()) break;
+    }
+    watched += tracked_before_reach ? 1 : 0;
+  }
+  EXPECT_GE(watched, 6) << "the hand was tracked while the person waited";
+}
+
 // The gestures in the whole handover: when the robot gives, its free arm presents below the
 // object during the reach and is back in its neutral pose at the end; when it receives, the hand
 // makes its grab in the air during the reach; the approach ends with the readiness motion.

@@ -102,9 +102,10 @@ TEST(SimHuman, ApproachStopsAtTheInterpersonalDistanceAndReachesTheOtp) {
 
 // A giver holding the object out; the robot's hand comes out and stops `gap` short of it, towards
 // the robot: returns how far the object ends from that hand after `wait` seconds.
-double gap_after_waiting(double gap, double meet_distance, double wait) {
+double gap_after_waiting(double gap, double meet_distance, double wait, double step_in_after = 1e3) {
   SimHumanParams p = Params{}.sim.human;
   p.meet_distance = meet_distance;
+  p.step_in_after = step_in_after;
   const Scenario s = test::task(3);  // visual give: held out, no push
   SimHuman h(p, s, 0.2, Rng(5));
   HumanView view;
@@ -136,11 +137,14 @@ double gap_after_waiting(double gap, double meet_distance, double wait) {
 }
 
 TEST(SimHuman, AGiverBringsTheObjectIntoAHandThatStoppedShortOfIt) {
-  // people meet a partner's hand that waits (1 s) close by; not one that is far (they step in
-  // later: the step needs 2.5 s in the transfer)
+  // people meet a partner's hand that waits (settled_time) close by; not one that is far, which
+  // they step towards instead (step_in_after into the transfer)
   EXPECT_LT(gap_after_waiting(0.08, 0.12, 1.5), 0.03);
   EXPECT_GT(gap_after_waiting(0.08, 0.0, 1.5), 0.06) << "with meet_distance 0 the object stays";
   EXPECT_GT(gap_after_waiting(0.2, 0.12, 1.5), 0.15) << "too far to meet";
+  const double step_in_after = Params{}.sim.human.step_in_after;
+  EXPECT_LT(gap_after_waiting(0.2, 0.12, 3.0, step_in_after), 0.03) << "steps in, then meets it";
+  EXPECT_GT(gap_after_waiting(0.2, 0.12, 0.5, step_in_after), 0.15) << "not at once";
 }
 
 TEST(SimHuman, PersonasReactLikeTheFirstStudy) {

@@ -188,6 +188,9 @@ struct SimHumanParams {
   double sway = 0.003;                // [m] physiological hand sway while holding still
   double patience = 20.0;             // [s] a person gives up after waiting this long
   double meet_distance = 0.12;        // [m] a giver brings the object into a stopped robot hand this close
+  double settled_speed = 0.05;        // [m/s] a robot hand creeping slower than this looks stopped to the person,
+  double settled_time = 0.7;          // [s]   who after this long brings the object into it or steps in,
+  double step_in_after = 1.5;         // [s]   stepping not before this long after the own reach ended
   double retract_duration = 0.9;      // [s]
   double mix_naive = 0.5;             // [1] persona weights of a "mix"
   double mix_semi = 0.3;
@@ -245,6 +248,12 @@ struct SimHumanParams {
     v(s.meet_distance, {.name = "meet_distance", .unit = "m", .min = 0, .max = 0.5,
                         .doc = "a giver moves the object into a robot hand that stopped this close to it (0: never)"});
     v(s.patience, {.name = "patience", .unit = "s", .min = 1, .max = 600, .doc = "a person gives up after waiting this long"});
+    v(s.settled_speed, {.name = "settled_speed", .unit = "m/s", .min = 0, .max = 0.5,
+                        .doc = "a robot hand slower than this looks stopped to the person"});
+    v(s.settled_time, {.name = "settled_time", .unit = "s", .min = 0, .max = 5,
+                       .doc = "the person meets a stopped robot hand, or steps in, after it stood this long"});
+    v(s.step_in_after, {.name = "step_in_after", .unit = "s", .min = 0, .max = 10,
+                        .doc = "the person steps closer not before this long after the own reach ended"});
     v(s.retract_duration, {.name = "retract_duration", .unit = "s", .min = 0.2, .max = 5, .doc = "hand retraction time"});
     v(s.mix_naive, {.name = "mix_naive", .unit = "1", .min = 0, .max = 1, .doc = "weight of naive persons in a mix"});
     v(s.mix_semi, {.name = "mix_semi", .unit = "1", .min = 0, .max = 1, .doc = "weight of semi-experienced persons in a mix"});

@@ -132,6 +132,7 @@ class SimHuman {
   Seconds decide_at_ = -1;        // when to start the reach
   Seconds robot_motion_onset_ = -1;
   Seconds robot_still_since_ = -1;
+  Seconds robot_settled_since_ = -1;  ///< the robot's hands slower than settled_speed since
   Seconds grip_since_ = -1, both_since_ = -1, released_at_ = -1;
   bool grip_ = false;
   bool closing_ = false;
@@ -156,7 +157,7 @@ class SimHuman {
   HumanView last_view_;
   bool withdrew_ = false;
   bool stepped_ = false;  ///< stepped closer once because the robot's hand stayed out of reach
-  bool met_ = false;      ///< brought the object into the robot's stopped hand once
+  Seconds last_meet_ = -1;  ///< last brought the object into the robot's stopped hand then
   double withdraw_wait_ = 1.2;  // [s] pause before offering again
 };
 
