@@ -38,13 +38,15 @@ HandoverStack::HandoverStack(const RobotModel& model, const Params& params, cons
 }
 
 BehaviorInputs HandoverStack::behavior_inputs(Seconds now, bool carrying, bool regrasp, const OperatorInput& op) const {
+  const auto& person = perception_.person_track();
+  const auto& face = perception_.face();
   BehaviorInputs in;
   in.now = now;
-  if (person_ && now - person_->stamp <= params_.behavior.lost_timeout) {
+  if (person && now - person->stamp <= params_.behavior.lost_timeout) {
     in.person_distance = perception_.person_distance();
-    in.person_bearing = std::atan2(person_->position.y(), person_->position.x());
+    in.person_bearing = std::atan2(person->position.y(), person->position.x());
   }
-  if (face_ && now - face_->stamp <= params_.behavior.lost_timeout) in.face_height = face_->position.z();
+  if (face && now - face->stamp <= params_.behavior.lost_timeout) in.face_height = face->position.z();
   in.person_engaged = perception_.started_at().has_value();
   in.robot_carries = carrying;
   const OtpPrediction& latest = prediction_.latest();
@@ -87,8 +89,10 @@ BehaviorInputs HandoverStack::behavior_inputs(Seconds now, bool carrying, bool r
 }
 
 GazeTargets HandoverStack::gaze_targets(Seconds now, const VecX& q, const std::optional<Iso3>& carried_object) const {
+  const auto& person = perception_.person_track();
+  const auto& face = perception_.face();
   GazeTargets t;
-  if (face_) t.set(GazeTargetKind::kPersonFace, face_->position, face_->stamp);
+  if (face) t.set(GazeTargetKind::kPersonFace, face->position, face->stamp);
   const auto& track = perception_.tracker().result();
   if (track.state == TrackState::kTracking) {
     const GazeTargetKind hand = track.hand == Side::kLeft ? GazeTargetKind::kPersonLeftHand : GazeTargetKind::kPersonRightHand;
@@ -97,12 +101,12 @@ GazeTargets HandoverStack::gaze_targets(Seconds now, const VecX& q, const std::o
     t.set(track.hand == Side::kLeft ? GazeTargetKind::kPersonRightHand : GazeTargetKind::kPersonLeftHand, track.position,
           track.stamp);
   }
-  if (person_) {
+  if (person) {
     // below the face, or above the person track at the reference face height while no face is seen
     const double below = params_.behavior.chest_below_face;
-    const Vec3 chest = face_ ? Vec3(face_->position - Vec3(0, 0, below))
-                             : Vec3(person_->position.x(), person_->position.y(), params_.behavior.face_reference_height - below);
-    t.set(GazeTargetKind::kPersonChest, chest, person_->stamp);
+    const Vec3 chest = face ? Vec3(face->position - Vec3(0, 0, below))
+                            : Vec3(person->position.x(), person->position.y(), params_.behavior.face_reference_height - below);
+    t.set(GazeTargetKind::kPersonChest, chest, person->stamp);
   }
   if (carried_object) t.set(GazeTargetKind::kObject, carried_object->translation(), now);
   else if (track.state == TrackState::kTracking) t.set(GazeTargetKind::kObject, track.position, track.stamp);
@@ -142,8 +146,6 @@ Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::o
   out.stamp = now;
   perception_.consume(batch, now, carried_object);
   prediction_.consume(batch, perception_);
-  for (const auto& f : batch.faces) face_ = f;
-  for (const auto& p : batch.people) person_ = p;
   const VecX& q = perception_.scene_builder().joint_positions();
   // the hand that holds the object: the one whose handover frame is nearer to it
   std::optional<Side> carrying;
@@ -194,7 +196,8 @@ Commands HandoverStack::step(Seconds now, const SensorBatch& batch, const std::o
   gestures.object = carried_object;
   // not in the tick the reach sets off (its BT command goes to the same arm)
   gestures.readiness = decision_.readiness_motion && motion.trajectories.empty();
-  const bool person_left_of_robot = person_ && person_->position.y() > 0.0;
+  const auto& person = perception_.person_track();
+  const bool person_left_of_robot = person && person->position.y() > 0.0;
   gestures.readiness_arm = carrying ? *carrying : person_left_of_robot ? Side::kLeft : Side::kRight;
   append(out, gestures_.step(now, q, gestures));
   if (auto torso = torso_command(q)) out.trajectories.push_back(std::move(*torso));

@@ -27,8 +27,9 @@ void PerceptionStage::consume(const SensorBatch& batch, Seconds now, const std::
   tracker_.set_robot(links_, carried_object);
   const auto torso = model_.link_index(params_.model.frames.torso_upper);
   const Vec3 robot = torso ? links_[static_cast<std::size_t>(*torso)].translation() : Vec3(0.44, 0, 1.0);
+  for (const auto& f : batch.faces) face_ = f;
   for (const auto& p : batch.people) {
-    person_ = p.position;
+    person_track_ = p;
     tracker_.set_person(Vec3(p.position.x(), p.position.y(), robot.z()));
     const double d = (p.position - robot.head<2>()).norm();
     person_distance_ = d;

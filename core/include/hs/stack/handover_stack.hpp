@@ -63,8 +63,6 @@ class HandoverStack {
   GestureStage gestures_;
   HandoverBehavior behavior_;
   BehaviorDecision decision_;
-  std::optional<FaceDetection> face_;
-  std::optional<PersonTrack> person_;
   int hand_left_link_ = -1, hand_right_link_ = -1;
   std::vector<int> torso_vars_;  ///< torso_j0 (yaw), torso_j1 (pitch)
   std::vector<std::string> torso_joints_;

@@ -29,7 +29,13 @@ class PerceptionStage {
   Scene scene(Seconds now, const std::string& source) const;
   std::optional<Seconds> started_at() const { return started_at_; }
   /// Where the person stands (laser track, floor plane of the base frame), once seen.
-  std::optional<Eigen::Vector2d> person() const { return person_; }
+  std::optional<Eigen::Vector2d> person() const {
+    return person_track_ ? std::optional<Eigen::Vector2d>(person_track_->position) : std::nullopt;
+  }
+  /// The latest person track (with its stamp), once seen.
+  const std::optional<PersonTrack>& person_track() const { return person_track_; }
+  /// The latest face detection, once seen.
+  const std::optional<FaceDetection>& face() const { return face_; }
   /// Its floor distance from the robot's torso (the interpersonal distance), once seen [m].
   std::optional<double> person_distance() const { return person_distance_; }
 
@@ -40,7 +46,8 @@ class PerceptionStage {
   HandTracker tracker_;
   bool auto_start_ = true;
   std::optional<Seconds> started_at_;
-  std::optional<Eigen::Vector2d> person_;
+  std::optional<PersonTrack> person_track_;
+  std::optional<FaceDetection> face_;
   std::optional<double> person_distance_;
   std::vector<Iso3> links_;
 };
