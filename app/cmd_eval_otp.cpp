@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 
 namespace hs::app {
 
@@ -100,10 +101,12 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
   const PerceptionStage& perception = session ? session->perception() : *own_perception;
   rec.person_gives = world.object().holder == ObjectHolder::kHuman;
   // the predictors scored; with the stack the integrated one is the stack's own (what the robot acts on)
-  std::vector<PredictionStage> predictors;
-  for (OtpMethod m : kMethodOrder) predictors.emplace_back(model, params, m);
+  std::vector<std::unique_ptr<PredictionStage>> predictors(kMethods);
+  for (int m = session ? 1 : 0; m < kMethods; ++m)
+    predictors[static_cast<std::size_t>(m)] =
+        std::make_unique<PredictionStage>(model, params, kMethodOrder[static_cast<std::size_t>(m)]);
   const auto history = [&](int m) -> const std::vector<OtpPrediction>& {
-    return m == 0 && session ? session->prediction().history() : predictors[static_cast<std::size_t>(m)].history();
+    return m == 0 && session ? session->prediction().history() : predictors[static_cast<std::size_t>(m)]->history();
   };
   std::array<std::size_t, kMethods> seen{};
   bool commanded = false;
@@ -127,7 +130,7 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
         commanded = true;
       }
     }
-    for (int m = session ? 1 : 0; m < kMethods; ++m) predictors[static_cast<std::size_t>(m)].consume(*b, perception);
+    for (int m = session ? 1 : 0; m < kMethods; ++m) predictors[static_cast<std::size_t>(m)]->consume(*b, perception);
     const HumanTruth& truth = world.human().truth();
     // the predictions made this tick, one step per tracked frame (all three saw the same frames)
     const auto& h0 = history(0);
@@ -153,7 +156,7 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
     if (truth.reach_end >= 0 && world.now() > truth.reach_end + 0.3) break;
     if (truth.phase == HumanPhase::kDone) break;
   }
-  rec.receiver = session ? session->prediction().receiver() : predictors[0].receiver();
+  rec.receiver = session ? session->prediction().receiver() : predictors[0]->receiver();
   const HumanTruth& truth = world.human().truth();
   if (truth.reach_start < 0 || truth.reach_end < 0) {
     rec.excluded = "no complete reach";
