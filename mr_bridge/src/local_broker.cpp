@@ -72,29 +72,16 @@ LocalBroker::LocalBroker(const std::filesystem::path& config_dir, std::filesyste
   if (std::system(script.c_str()) != 0) throw std::runtime_error("make_passwords.sh failed");
   port_ = free_loopback_port();
   ws_port_ = free_loopback_port();
-  std::string conf = read_all(config_dir / "mosquitto.conf.in");
-  if (conf.empty()) throw std::runtime_error("cannot read " + (config_dir / "mosquitto.conf.in").string());
-  auto fill = [&](const std::string& key, const std::string& value) {
-    for (auto at = conf.find(key); at != std::string::npos; at = conf.find(key)) conf.replace(at, key.size(), value);
-  };
-  fill("@PASSWORD_FILE@", (dir_ / "passwd").string());
-  fill("@ACL_FILE@", (config_dir / "acl").string());
-  fill("@USER_LINE@", ::geteuid() == 0 ? "user root" : "");
-  fill("@MQTT_PORT@", std::to_string(port_));
-  fill("@MQTT_BIND@", "127.0.0.1");
-  fill("@WS_PORT@", std::to_string(ws_port_));
-  std::string tls_listener;
+  // the configuration from the repository's template, filled by run_broker.sh (its one filler)
+  std::string fill = (config_dir / "run_broker.sh").string() + " --config-only --mqtt-port " + std::to_string(port_) +
+                     " --ws-port " + std::to_string(ws_port_) + " --dir " + dir_.string();
   if (tls) {
-    const std::filesystem::path certs = dir_ / "certs";
-    const std::string make = (config_dir / "make_certs.sh").string() + " " + certs.string() + " localhost 127.0.0.1 >/dev/null";
-    if (std::system(make.c_str()) != 0) throw std::runtime_error("make_certs.sh failed (is openssl installed?)");
     tls_port_ = free_loopback_port();
-    tls_listener = "listener " + std::to_string(tls_port_) + " 127.0.0.1\nprotocol mqtt\ncafile " + (certs / "ca.crt").string() +
-                   "\ncertfile " + (certs / "server.crt").string() + "\nkeyfile " + (certs / "server.key").string() +
-                   "\ntls_version tlsv1.2\n";
+    fill += " --tls-port " + std::to_string(tls_port_) + " --certs " + (dir_ / "certs").string();
   }
-  fill("@TLS_LISTENER@", tls_listener);
-  std::ofstream(dir_ / "mosquitto.conf") << conf;
+  fill += " >/dev/null";
+  if (std::system(fill.c_str()) != 0)
+    throw std::runtime_error(std::string("run_broker.sh --config-only failed") + (tls ? " (is openssl installed?)" : ""));
   start();
 }
 

@@ -102,18 +102,14 @@ before(async () => {
   const password = (user) => fs.readFileSync(path.join(ctx.dir, `${user}.pass`), 'utf8').trim();
   ctx.password = password;
 
-  // the broker: the repository's template, MQTT and WebSockets on free loopback ports
+  // the broker: the repository's template (filled by run_broker.sh), MQTT and WebSockets on free
+  // loopback ports
   ctx.mqttPort = await freePort();
   ctx.wsPort = await freePort();
-  const conf = fs.readFileSync(path.join(source, 'config/mqtt/mosquitto.conf.in'), 'utf8')
-    .replaceAll('@PASSWORD_FILE@', path.join(ctx.dir, 'passwd'))
-    .replaceAll('@ACL_FILE@', path.join(source, 'config/mqtt/acl'))
-    .replaceAll('@USER_LINE@', process.getuid() === 0 ? 'user root' : '')
-    .replaceAll('@MQTT_PORT@', String(ctx.mqttPort))
-    .replaceAll('@MQTT_BIND@', '127.0.0.1')
-    .replaceAll('@WS_PORT@', String(ctx.wsPort))
-    .replaceAll('@TLS_LISTENER@', '');
-  fs.writeFileSync(path.join(ctx.dir, 'mosquitto.conf'), conf);
+  const conf = spawnSync(path.join(source, 'config/mqtt/run_broker.sh'),
+    ['--config-only', '--mqtt-port', String(ctx.mqttPort), '--ws-port', String(ctx.wsPort), '--dir', ctx.dir],
+    { encoding: 'utf8' });
+  assert.equal(conf.status, 0, `run_broker.sh --config-only: ${conf.stderr}`);
   ctx.broker = run(env.HS_MOSQUITTO ?? '/usr/sbin/mosquitto', ['-c', path.join(ctx.dir, 'mosquitto.conf')]);
   await waitFor('mosquitto', async () => {
     if (ctx.broker.exited) throw new Error(`mosquitto exited: ${ctx.broker.output}`);

@@ -21,10 +21,11 @@ bool port_accepts(int port);
 
 class LocalBroker {
  public:
-  /// `config_dir`: the repository's config/mqtt (template, ACL, make_passwords.sh); `mosquitto`: the
-  /// broker executable. Starts it; throws std::runtime_error with the broker's log when it does not.
-  /// With `tls`, a third listener speaks MQTT over TLS with a certificate of a private CA made by
-  /// config_dir/make_certs.sh (tls_port(), ca_file()).
+  /// `config_dir`: the repository's config/mqtt (template, ACL, make_passwords.sh, and
+  /// run_broker.sh, which fills the template); `mosquitto`: the broker executable. Starts it;
+  /// throws std::runtime_error with the broker's log when it does not. With `tls`, a third listener
+  /// speaks MQTT over TLS with a certificate of a private CA made by config_dir/make_certs.sh
+  /// (tls_port(), ca_file()).
   LocalBroker(const std::filesystem::path& config_dir, std::filesystem::path mosquitto = "/usr/sbin/mosquitto",
               bool tls = false);
   ~LocalBroker();
