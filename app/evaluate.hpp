@@ -27,7 +27,7 @@ inline constexpr int kTrialOutcomeCount = 4;
 struct EvaluateLimits {
   Seconds max_duration = 40.0;    ///< [s] a trial never runs longer (nor longer than its scenario)
   Seconds settle = 2.0;           ///< [s] held / stopped this long, or this long after the person is done: over
-  double close_distance = 0.045;  ///< [m] handover frame to where the person holds (would hold) the object: the reach ends (thesis 10.1.2)
+  double close_distance = 0.045;  ///< [m] handover frame to the person's held object: reach over (thesis 10.1.2)
 };
 
 /// Why the trial loop stopped.

@@ -81,7 +81,8 @@ LocalBroker::LocalBroker(const std::filesystem::path& config_dir, std::filesyste
   }
   fill += " >/dev/null";
   if (std::system(fill.c_str()) != 0)
-    throw std::runtime_error(std::string("run_broker.sh --config-only failed") + (tls ? " (is openssl installed?)" : ""));
+    throw std::runtime_error(std::string("run_broker.sh --config-only failed") +
+                             (tls ? " (is openssl installed?)" : ""));
   start();
 }
 

@@ -112,7 +112,8 @@ BehaviorDecision HandoverBehavior::step(const BehaviorInputs& in) {
   // the arm holds while the hand closes or opens: following the tracked hand then (the robot's
   // own fingers hide it, the track drifts by centimetres) pulls the grasp off the object; a
   // regrasp goes back to adapt
-  d.reach = handover && phase_ != HandoverPhase::kTransfer && (in.onset || proactive_ || in.reach_base || in.reach_adapting);
+  d.reach = handover && phase_ != HandoverPhase::kTransfer &&
+            (in.onset || proactive_ || in.reach_base || in.reach_adapting);
   // the triggers are watched from the start of the reach (before it the torso may still turn)
   if (d.reach && !monitoring_) d.start_monitoring = monitoring_ = true;
   d.monitor = handover && monitoring_;
