@@ -22,6 +22,7 @@ add_executable(handover-studio
   cmd_serve.cpp
   cmd_bench_mqtt.cpp
   cmd_anchor.cpp
+  cmd_bag.cpp
 )
 find_package(glfw3 REQUIRED)
 find_package(PahoMqttCpp REQUIRED)

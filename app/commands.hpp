@@ -90,6 +90,13 @@ struct PredictArgs {
 extern const char* kPredictFormat;
 int predict(const Context& ctx, const PredictArgs& args);
 
+// bag: ROS 1 recordings
+struct BagInfoArgs {
+  std::filesystem::path file;
+  bool json = false;  ///< the summary as JSON on stdout instead of the table
+};
+int bag_info(const Context& ctx, const BagInfoArgs& args);
+
 // evaluations (eval_common.hpp has their shared arguments)
 struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);

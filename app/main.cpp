@@ -133,6 +133,15 @@ int main(int argc, char** argv) {
   pred_cmd->add_option("--method", pargs.method, "integrated | current_hand | constant_velocity");
   pred_cmd->footer(kPredictFormat);
 
+  // bag
+  auto* bag_cmd = cli.add_subcommand("bag", "ROS 1 bags (recordings): info");
+  bag_cmd->require_subcommand(1);
+  auto* bag_info_cmd = bag_cmd->add_subcommand("info", "topics, message types, counts, rates and duration of a bag");
+  BagInfoArgs bag_args;
+  std::string bag_file;
+  bag_info_cmd->add_option("FILE", bag_file, "the bag")->required();
+  bag_info_cmd->add_flag("--json", bag_args.json, "the summary as JSON");
+
   // eval-tracking
   auto* evt = cli.add_subcommand("eval-tracking", "score the hand tracker on the simulator (tasks x personas x seeds x hard cases)");
   EvalArgs evt_args;
@@ -322,6 +331,10 @@ int main(int argc, char** argv) {
       pargs.hands = pred_hands;
       pargs.out = pred_out;
       return predict(ctx, pargs);
+    }
+    if (*bag_info_cmd) {
+      bag_args.file = bag_file;
+      return bag_info(ctx, bag_args);
     }
     if (*evt) {
       evt_args.out = evt_out;

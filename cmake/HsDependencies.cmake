@@ -20,6 +20,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(rosbag_storage REQUIRED)  # ROS 1 bags; works without a ROS environment
 
 # Variable-only packages become one imported target each, their headers as SYSTEM includes.
 function(hs_imported_from_vars name includes libs)
@@ -30,3 +31,4 @@ function(hs_imported_from_vars name includes libs)
 endfunction()
 hs_imported_from_vars(hs::kdl "${orocos_kdl_INCLUDE_DIRS};${kdl_parser_INCLUDE_DIRS}"
                       "${kdl_parser_LIBRARIES};${orocos_kdl_LIBRARIES}")
+hs_imported_from_vars(hs::rosbag "${rosbag_storage_INCLUDE_DIRS}" "${rosbag_storage_LIBRARIES}")

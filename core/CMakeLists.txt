@@ -46,6 +46,7 @@ add_library(hs_core
   src/gaze/head_controller.cpp
   src/gesture/gestures.cpp
   src/behavior/behavior.cpp
+  src/io/bag.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)
@@ -54,6 +55,8 @@ target_include_directories(hs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(hs_core
   PUBLIC Eigen3::Eigen hs::kdl
   PRIVATE urdfdom::urdfdom_model fcl assimp::assimp yaml-cpp tinyxml2 console_bridge)
+# rosbag only inside src/io/bag.cpp
+target_link_libraries(hs_core PRIVATE hs::rosbag)
 # PCL only inside src/perception/pcl_stepper.cpp (its headers cost ~7 s and 0.7 GB per unit)
 find_package(PCL REQUIRED COMPONENTS common kdtree search features)
 target_include_directories(hs_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

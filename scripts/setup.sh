@@ -12,6 +12,7 @@ packages=(
   libpaho-mqtt-dev libpaho-mqttpp-dev mosquitto mosquitto-clients openssl
   nlohmann-json3-dev libcli11-dev libspdlog-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  librosbag-storage-dev python3-rosbag python3-sensor-msgs python3-geometry-msgs
   xvfb xauth
   chromium
 )

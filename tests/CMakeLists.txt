@@ -26,6 +26,7 @@ hs_test_suite(hs_unit_tests LIBS hs::core SOURCES
   unit/model/chain_test.cpp
   unit/model/collision_test.cpp
   unit/prediction/otp_test.cpp
+  unit/io/bag_test.cpp
   unit/io/csv_test.cpp
   unit/motion/base_trajectory_test.cpp
 )

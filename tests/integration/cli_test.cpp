@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -42,6 +44,31 @@ TEST(Cli, BadArgumentsExitTwoWithAUsageLine) {
     EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("usage: handover-studio"), std::string::npos) << args << "\n" << r.output;
   }
+}
+
+// bag info on a bag python3 rosbag wrote: the table, and the JSON; a file that is no bag: exit 2
+TEST(Cli, BagInfo) {
+  char tmpl[] = "/tmp/hs_cli_bag_XXXXXX";
+  const std::string dir = ::mkdtemp(tmpl);
+  const std::string bag = dir + "/b.bag";
+  const std::string write = "/usr/bin/python3 -c \"import rosbag, rospy; from sensor_msgs.msg import JointState\n"
+                            "with rosbag.Bag('" + bag + "', 'w') as b:\n"
+                            "    [b.write('/joint_states', JointState(), rospy.Time.from_sec(1 + i * 0.1)) for i in range(11)]\"";
+  ASSERT_EQ(std::system(write.c_str()), 0) << write;
+  Outcome r = run("bag info " + bag);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("1 topics, 11 messages, 1.00 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sensor_msgs/JointState"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("10.0 Hz"), std::string::npos) << r.output;
+  r = run("bag info --json " + bag);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["messages"], 11);
+  EXPECT_EQ(j["topics"][0]["topic"], "/joint_states");
+  r = run("bag info " + kData + "/params_good.yaml");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("not a ROS 1 bag"), std::string::npos) << r.output;
+  std::system(("rm -rf " + dir).c_str());
 }
 
 TEST(Cli, ParamsListShowsTheRegistry) {
