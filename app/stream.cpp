@@ -48,7 +48,6 @@ Stream::Stream(const Context& ctx, const RobotModel& model, const StreamOptions&
     const std::string host = settings_.http.public_host.empty() ? settings_.host : settings_.http.public_host;
     description = mr::serve_robot_assets(*http_, ctx.resolve(params.model.urdf), host, options_.robot_id, model.variable_names());
     table_url_ = "http://" + host + ":" + std::to_string(http_->port()) + "/params.json";
-    http_->set_document("/params.json", mr::encode_params_table(ctx.registry, params_, revision_), "application/json");
     std::printf("%s: robot assets and parameter table on http://%s:%d/ (%zu files)\n", who, host.c_str(), http_->port(),
                 description.asset_count);
     // the reference headset client (docs/web_client.md) from the same server
@@ -77,7 +76,7 @@ Stream::Stream(const Context& ctx, const RobotModel& model, const StreamOptions&
                 anchor_file.string().c_str());
   }
   bridge_.set_anchor(anchor);
-  bridge_.set_params(params_, revision_, 0, table_url_);
+  local_edit(params_, revision_);  // the parameter table and the retained parameter state
 }
 
 Stream::~Stream() { stop(); }

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <map>
+#include <optional>
 
 namespace hs::mr {
 namespace {
@@ -462,6 +463,23 @@ class ServeRun {
   std::thread thread_;
 };
 
+// An operator's edit of the force threshold; true once the retained parameter state shows revision 1.
+bool edit_becomes_revision_one(TestClient& op, TestClient& observer, const std::string& id, double threshold) {
+  op.publish(kTopics.params_set(),
+             json{{"v", 1}, {"t", 1}, {"id", id}, {"set", {{"transfer.force.threshold", threshold}}}}.dump());
+  return wait_until([&] {
+    const auto ps = observer.messages(kTopics.params());
+    return !ps.empty() && json::parse(ps.back().payload).at("revision") == 1;
+  });
+}
+
+// The state of the last retained status the observer saw, if any.
+std::optional<std::string> last_status(TestClient& observer) {
+  const auto msgs = observer.messages(kTopics.status());
+  if (msgs.empty()) return std::nullopt;
+  return json::parse(msgs.back().payload).at("state").get<std::string>();
+}
+
 // `handover-studio serve` as a user runs it: streams the simulator, serves the URDF over HTTP,
 // applies an operator's edit with a new revision, stops cleanly after --duration.
 TEST(MrServe, StreamsTheSimulatorHeadless) {
@@ -480,11 +498,7 @@ TEST(MrServe, StreamsTheSimulatorHeadless) {
     EXPECT_EQ(r.status, 200);
     EXPECT_EQ(r.body.size(), desc.at("urdf").at("bytes").get<std::size_t>());
     EXPECT_EQ(content_version(r.body), desc.at("urdf").at("version"));
-    op.publish(kTopics.params_set(), R"({"v":1,"t":1,"id":"e1","set":{"transfer.force.threshold":0.3}})");
-    EXPECT_TRUE(wait_until([&] {
-      const auto ps = observer.messages(kTopics.params());
-      return !ps.empty() && json::parse(ps.back().payload).at("revision") == 1;
-    }));
+    EXPECT_TRUE(edit_becomes_revision_one(op, observer, "e1", 0.3));
     const auto ps = observer.messages(kTopics.params());
     EXPECT_DOUBLE_EQ(json::parse(ps.back().payload).at("changed").at("transfer.force.threshold").get<double>(), 0.3);
   }
@@ -494,12 +508,9 @@ TEST(MrServe, StreamsTheSimulatorHeadless) {
   EXPECT_EQ(serve.status(), 0) << output;
   EXPECT_NE(output.find("serve: done"), std::string::npos) << output;
   EXPECT_NE(output.find("1 parameter edits"), std::string::npos) << output;
-  const auto status_msgs = observer.messages(kTopics.status());
-  ASSERT_FALSE(status_msgs.empty());
-  EXPECT_EQ(json::parse(status_msgs.back().payload).at("state"), "offline");
+  EXPECT_EQ(last_status(observer), "offline");
 }
 
-// A studio that dies without a goodbye: the broker publishes its last will (status offline, lost).
 // A participant's headset (config/mqtt/acl: each headset publishes its own pose) at the person the
 // robot tracks becomes the face the robot looks at: the streamed state's face is the headset's.
 TEST(MrServe, AParticipantsHeadsetIsThePersonsFace) {
@@ -555,11 +566,7 @@ TEST(MrGui, TheStudioWindowStreamsWhenGivenABroker) {
                            std::to_string(broker.port()) + " --site lab --robot-id floka --http-port 0 2>&1");
   const bool streaming = wait_until([&] { return observer.count(kTopics.state()) >= 10 && observer.count(kTopics.description()); });
   if (streaming) {
-    op.publish(kTopics.params_set(), R"({"v":1,"t":1,"id":"g1","set":{"transfer.force.threshold":0.31}})");
-    EXPECT_TRUE(wait_until([&] {
-      const auto ps = observer.messages(kTopics.params());
-      return !ps.empty() && json::parse(ps.back().payload).at("revision") == 1;
-    })) << gui.output();
+    EXPECT_TRUE(edit_becomes_revision_one(op, observer, "g1", 0.31)) << gui.output();
   }
   gui.join();
   const std::string output = gui.output();
@@ -568,12 +575,11 @@ TEST(MrGui, TheStudioWindowStreamsWhenGivenABroker) {
   EXPECT_NE(output.find("gui: streaming to tcp://127.0.0.1:"), std::string::npos) << output;
   EXPECT_NE(output.find("1 parameter edits"), std::string::npos) << output;
   EXPECT_NE(output.find("parameter revision 1"), std::string::npos) << "the session got the edit\n" << output;
-  const auto status_msgs = observer.messages(kTopics.status());
-  ASSERT_FALSE(status_msgs.empty());
-  EXPECT_EQ(json::parse(status_msgs.back().payload).at("state"), "offline");
+  EXPECT_EQ(last_status(observer), "offline");
 }
 #endif
 
+// A studio that dies without a goodbye: the broker publishes its last will (status offline, lost).
 TEST(MrServe, TheLastWillMarksAKilledStudioOffline) {
   MosquittoBroker broker;
   TestClient observer(broker, "experimenter", "observer");
