@@ -23,6 +23,7 @@ add_executable(handover-studio
   cmd_bench_mqtt.cpp
   cmd_anchor.cpp
   cmd_bag.cpp
+  cmd_record.cpp
 )
 find_package(glfw3 REQUIRED)
 find_package(PahoMqttCpp REQUIRED)

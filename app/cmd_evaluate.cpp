@@ -146,16 +146,29 @@ std::string command_line(const Context& ctx, const EvalArgs& args, int threads) 
 
 }  // namespace
 
-int evaluate(const Context& ctx, const EvalArgs& args, int threads) {
+int evaluate(const Context& ctx, const EvalArgs& args, int threads, const std::filesystem::path& record_dir) {
   if (threads < 0) throw InputError({"--threads"}, "expected 0 (every core) or more, got " + std::to_string(threads));
   const std::vector<Trial> trials = trial_matrix(ctx, args);
   prepare_out(args.out);
   const RobotModel model = load_robot(ctx);
   const auto bt_directory = ctx.resolve(ctx.params.motion.bt.directory);
 
+  if (!record_dir.empty()) prepare_out(record_dir);
+  // with --record: one bag per trial, named by its number, task, persona and seed
+  const auto bag_of = [&](std::size_t k) -> std::filesystem::path {
+    if (record_dir.empty()) return {};
+    const Trial& t = trials[k];
+    char name[128];
+    std::snprintf(name, sizeof name, "trial%03zu_task%02d_%s_seed%llu.bag", k + 1, t.scenario.task,
+                  std::string(kPersonaChoiceNames[static_cast<int>(t.scenario.persona)]).c_str(),
+                  static_cast<unsigned long long>(t.seed));
+    return record_dir / name;
+  };
   std::vector<EvaluationRecord> records(trials.size());
   run_parallel(trials.size(), threads, "evaluate", [&]() {
-    return [&](std::size_t k) { records[k] = run_evaluation_trial(model, ctx.params, trials[k], bt_directory); };
+    return [&](std::size_t k) {
+      records[k] = run_evaluation_trial(model, ctx.params, trials[k], bt_directory, {}, bag_of(k));
+    };
   });
 
   // ---- figures -------------------------------------------------------------------------------

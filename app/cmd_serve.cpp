@@ -1,11 +1,13 @@
 // serve: the simulator session streamed headless over MQTT (docs/mr_protocol.md). The session runs
 // on its own thread (LiveSession) at wall-clock pace; the Stream (stream.hpp) hands its Scenes to
 // the bridge and the network's edits, commands and headset to it; this loop also restarts the
-// scenario (next seed) when it ends.
+// scenario (next seed) when it ends. With --recording it streams a recording replayed into the
+// stack, looped.
 #include "commands.hpp"
 #include "live_session.hpp"
 #include "stream.hpp"
 
+#include "hs/common/error.hpp"
 #include "hs/sim/scenario.hpp"
 
 #include <spdlog/spdlog.h>
@@ -27,10 +29,22 @@ extern "C" void on_signal(int) { g_stop = true; }
 
 int serve(const Context& ctx, const ServeArgs& args) {
   const RobotModel model = load_robot(ctx);
-  const Scenario scenario = load_scenario(ctx.resolve(args.scenario));
+  const bool replaying = !args.recording.empty();
+  if (replaying && args.robot) throw InputError({"--robot"}, "either --recording or --robot, not both");
+  const Scenario scenario = replaying || args.robot ? Scenario{} : load_scenario(ctx.resolve(args.scenario));
   std::uint64_t seed = args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed);
+  SessionSource source = SimulatedSource{scenario, seed};
+  std::string label = "sim:" + scenario.name;
+  if (replaying) {
+    source = RecordedSource{open_recording(ctx, model, args.recording), {}, {}};
+    label = "recording:" + args.recording.filename().string();
+  } else if (args.robot) {
+    source = ExternalSource{make_robot_source(model, ctx.params, "--robot")};
+    label = "robot";
+  }
   // the session first: the stream reads it until it is stopped (destroyed first)
-  LiveSession live(model, ctx.params, scenario, seed, ctx.resolve(ctx.params.motion.bt.directory));
+  LiveSession live(model, ctx.params, std::move(source), ctx.resolve(ctx.params.motion.bt.directory));
+  live.set_loop(replaying);  // a recording plays again from its start when it ends
   Stream stream(ctx, model,
                 {.mqtt_url = args.mqtt_url,
                  .mqtt_config = args.mqtt_config,
@@ -38,10 +52,18 @@ int serve(const Context& ctx, const ServeArgs& args) {
                  .robot_id = args.robot_id,
                  .http_port = args.http_port,
                  .anchor_file = args.anchor_file},
-                ctx.params, "sim:" + scenario.name);
+                live.initial_params(), label);
   stream.start(live);
-  std::printf("serve: scenario %s (seed %llu) streaming to %s on %s/ (Ctrl-C stops)\n", scenario.name.c_str(),
-              static_cast<unsigned long long>(seed), stream.settings().server_uri().c_str(), stream.topics().root().c_str());
+  if (args.robot)
+    std::printf("serve: the live robot streaming to %s on %s/ (Ctrl-C stops)\n", stream.settings().server_uri().c_str(),
+                stream.topics().root().c_str());
+  else if (replaying)
+    std::printf("serve: recording %s (%.1f s, looped) streaming to %s on %s/ (Ctrl-C stops)\n",
+                args.recording.string().c_str(), live.replay_span().second, stream.settings().server_uri().c_str(),
+                stream.topics().root().c_str());
+  else
+    std::printf("serve: scenario %s (seed %llu) streaming to %s on %s/ (Ctrl-C stops)\n", scenario.name.c_str(),
+                static_cast<unsigned long long>(seed), stream.settings().server_uri().c_str(), stream.topics().root().c_str());
   std::fflush(stdout);
 
   g_stop = false;
@@ -59,7 +81,7 @@ int serve(const Context& ctx, const ServeArgs& args) {
 
     // the scenario ended: the next seed
     const ScenePtr scene = live.scene();
-    if (scene && !restarting && scene->time >= scenario.duration - 1e-6) {
+    if (!replaying && !args.robot && scene && !restarting && scene->time >= scenario.duration - 1e-6) {
       live.restart(scenario, ++seed);
       restarting = true;
       spdlog::info("serve: scenario ended at {:.2f} s; again with seed {}", scene->time, seed);

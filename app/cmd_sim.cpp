@@ -50,6 +50,7 @@ int sim(const Context& ctx, const SimArgs& args) {
   const std::uint64_t seed = args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed);
   Session session(model, ctx.params, scenario, seed, ctx.resolve(ctx.params.motion.bt.directory));
   const SimWorld& world = session.world();
+  if (!args.record.empty()) session.start_recording(args.record);
 
   std::printf("scenario   %s (task %d): %s\n", scenario.name.c_str(), scenario.task, scenario.description.c_str());
   const HumanTruth& h = world.human().truth();
@@ -76,6 +77,7 @@ int sim(const Context& ctx, const SimArgs& args) {
     }
     progress.update(world.now());
   }
+  const auto recorded = session.stop_recording();
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -102,6 +104,9 @@ int sim(const Context& ctx, const SimArgs& args) {
     write_depth_png(world, args.depth_png);
     std::printf("DEPTH      last camera frame written to %s\n", args.depth_png.c_str());
   }
+  if (recorded)
+    std::printf("RECORDING  %s: %zu messages, %zu clouds, %.1f MB\n", args.record.string().c_str(), recorded->messages,
+                recorded->clouds, recorded->bytes / 1e6);
   const SimStats& s = world.stats();
   std::printf("SPEED      %.1f s simulated in %.2f s wall: %.1fx real time; %.2f ms per %dx%d camera frame\n",
               world.now(), wall, world.now() / wall, s.camera_frames ? s.camera_ms / s.camera_frames : 0.0,

@@ -33,15 +33,28 @@ int snapshot(const Context& ctx, const SnapshotArgs& args) {
     return kBadInput;
   }
   const RobotModel model = load_robot(ctx);
-  const Scenario scenario = load_scenario(ctx.resolve(args.scenario));
-  if (!(args.time >= 0.0) || args.time > scenario.duration) {
-    std::fprintf(stderr, "error: --time: %g s is outside the scenario (0 to %g s)\n", args.time, scenario.duration);
-    return kBadInput;
+  std::optional<Session> replay;
+  if (!args.recording.empty()) {
+    // a recording: replayed into the stack up to the time (the stack has state: from its start)
+    const auto recording = open_recording(ctx, model, args.recording);
+    if (!(args.time >= 0.0) || args.time > recording->end()) {
+      std::fprintf(stderr, "error: --time: %g s is outside the recording %s (0 to %.3f s)\n", args.time,
+                   args.recording.string().c_str(), recording->end());
+      return kBadInput;
+    }
+    replay.emplace(model, ctx.params, RecordedSource{recording, {}, {}}, ctx.resolve(ctx.params.motion.bt.directory));
+  } else {
+    const Scenario scenario = load_scenario(ctx.resolve(args.scenario));
+    if (!(args.time >= 0.0) || args.time > scenario.duration) {
+      std::fprintf(stderr, "error: --time: %g s is outside the scenario (0 to %g s)\n", args.time, scenario.duration);
+      return kBadInput;
+    }
+    replay.emplace(model, ctx.params, scenario, args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed),
+                   ctx.resolve(ctx.params.motion.bt.directory));
   }
-  Session session(model, ctx.params, scenario, args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed),
-                  ctx.resolve(ctx.params.motion.bt.directory));
+  Session& session = *replay;
   Progress progress("snapshot", args.time);
-  while (session.now() + 1e-9 < args.time) {
+  while (session.now() + 1e-9 < args.time && !session.finished()) {
     session.tick();
     progress.update(session.now());
   }

@@ -2,11 +2,13 @@
 // and calls these; each returns an exit status: 0 done, 1 the run failed its own checks, 2 bad input.
 #pragma once
 
+#include "hs/io/recording.hpp"
 #include "hs/model/robot_model.hpp"
 #include "hs/params/params.hpp"
 #include "hs/params/registry.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +50,7 @@ struct SimArgs {
   std::optional<double> duration;
   std::optional<std::uint64_t> seed;
   std::filesystem::path depth_png;  ///< write the last depth frame here (false colour)
+  std::filesystem::path record;     ///< also record the run to this bag
 };
 int sim(const Context& ctx, const SimArgs& args);
 
@@ -59,6 +62,7 @@ struct SnapshotArgs {
   std::string size = "1280x720";
   std::filesystem::path out = "snapshot.png";
   std::optional<std::uint64_t> seed;
+  std::filesystem::path recording;  ///< replay this recording instead of running the scenario
 };
 int snapshot(const Context& ctx, const SnapshotArgs& args);
 /// "WxH" with 16..8192 pixels per side.
@@ -78,6 +82,9 @@ struct GuiArgs {
   std::filesystem::path mqtt_config = "config/mqtt/client.yaml";
   std::string site = "lab", robot_id = "floka";
   std::optional<int> http_port;
+  std::filesystem::path recording;  ///< replay this recording (transport: play, pause, step, seek, speed, loop)
+  std::filesystem::path record;     ///< record the session from the start to this bag
+  bool robot = false;               ///< run on the live robot (ROS 1)
 };
 int gui(const Context& ctx, const GuiArgs& args);
 
@@ -97,6 +104,34 @@ struct BagInfoArgs {
 };
 int bag_info(const Context& ctx, const BagInfoArgs& args);
 
+// record, rerun, annotate: recordings (cmd_record.cpp, docs/recording.md)
+struct RecordArgs {
+  std::filesystem::path scenario = "config/scenarios/task01_random_give.yaml";
+  std::optional<double> duration;
+  std::optional<std::uint64_t> seed;
+  std::filesystem::path out = "recording.bag";
+  std::string compression = "lz4";  ///< lz4 | bz2 | none
+  bool robot = false;               ///< record the live robot (ROS 1) instead, until --duration or Ctrl-C
+};
+int record(const Context& ctx, const RecordArgs& args);
+struct RerunArgs {
+  std::filesystem::path file;
+  std::filesystem::path with;  ///< parameter YAML laid over the recorded parameters (empty: none)
+  std::filesystem::path out = "out/rerun";
+};
+int rerun(const Context& ctx, const RerunArgs& args);
+struct AnnotateArgs {
+  std::filesystem::path file;
+  std::filesystem::path out = "annotation.csv";
+};
+int annotate_recording(const Context& ctx, const AnnotateArgs& args);
+/// Opens a recording for the stack of `model` (warnings logged); throws InputError.
+std::shared_ptr<const Recording> open_recording(const Context& ctx, const RobotModel& model, const std::filesystem::path& file);
+BagCompression parse_compression(const std::string& name);
+/// The live robot over ROS 1 (ROS_MASTER_URI); throws InputError naming `option` when this build has
+/// no ROS 1 support or no master answers.
+std::shared_ptr<Source> make_robot_source(const RobotModel& model, const Params& params, const std::string& option);
+
 // evaluations (eval_common.hpp has their shared arguments)
 struct EvalArgs;
 int eval_tracking(const Context& ctx, const EvalArgs& args, const std::string& conditions);
@@ -113,7 +148,8 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
 int eval_transfer(const Context& ctx, const EvalArgs& args, bool sweep, bool trace);
 /// The whole behaviour like the thesis's final study (Figs 10.4-10.8): outcomes, trigger modality,
 /// phase durations per task; `threads` workers (0: every core).
-int evaluate(const Context& ctx, const EvalArgs& args, int threads);
+/// `record_dir`: also record each trial to a bag there (empty: no recordings).
+int evaluate(const Context& ctx, const EvalArgs& args, int threads, const std::filesystem::path& record_dir = {});
 
 // reach-map: the §7 reachability analysis of one arm
 struct ReachMapArgs {
@@ -143,6 +179,8 @@ struct ServeArgs {
   std::filesystem::path mqtt_config = "config/mqtt/client.yaml";
   std::optional<int> http_port;  ///< overrides http.port of the config (0: any free port)
   std::filesystem::path anchor_file;  ///< a stored anchor to publish (overrides anchor.file of the config)
+  std::filesystem::path recording;    ///< stream this recording (looped) instead of the simulator
+  bool robot = false;                 ///< stream the live robot (ROS 1) instead of the simulator
 };
 int serve(const Context& ctx, const ServeArgs& args);
 

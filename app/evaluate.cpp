@@ -99,10 +99,12 @@ static Vec3 held_point(const SimWorld& world) {
 }
 
 EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& params, const Trial& trial,
-                                      const std::filesystem::path& bt_directory, const EvaluateLimits& limits) {
+                                      const std::filesystem::path& bt_directory, const EvaluateLimits& limits,
+                                      const std::filesystem::path& record) {
   EvaluationRecord r;
   r.trial = trial;
   Session session(model, params, trial.scenario, trial.seed, bt_directory);
+  if (!record.empty()) session.start_recording(record);
   const SimWorld& world = session.world();
   const HandoverBehavior& behavior = session.stack().behavior();
   r.robot_gives = world.object().holder == ObjectHolder::kRobot;

@@ -89,8 +89,10 @@ struct EvaluationRecord {
 std::string reason_group(const std::string& reason);
 
 /// Runs one trial: a Session on trial.scenario with trial.seed, ticked until the handover is over,
-/// then classified. Deterministic; thread-safe for a shared `model`.
+/// then classified. Deterministic; thread-safe for a shared `model`. `record`: also write the trial
+/// to this bag (empty: not recorded).
 EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& params, const Trial& trial,
-                                      const std::filesystem::path& bt_directory, const EvaluateLimits& limits = {});
+                                      const std::filesystem::path& bt_directory, const EvaluateLimits& limits = {},
+                                      const std::filesystem::path& record = {});
 
 }  // namespace hs::app

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <map>
 #include <numeric>
@@ -298,8 +299,20 @@ int gui(const Context& ctx, const GuiArgs& args) {
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330");
 
-    LiveSession live(model, ctx.params, scenario, seed, ctx.resolve(ctx.params.motion.bt.directory));
-    ParamPanel panel(ctx.registry, ctx.params);
+    const bool replaying = !args.recording.empty();
+    SessionSource source = SimulatedSource{scenario, seed};
+    std::string source_label = "sim:" + scenario.name;
+    if (replaying) {
+      source = RecordedSource{open_recording(ctx, model, args.recording), {}, {}};
+      source_label = "recording:" + args.recording.filename().string();
+    } else if (args.robot) {
+      source = ExternalSource{make_robot_source(model, ctx.params, "--robot")};
+      source_label = "robot";
+    }
+    LiveSession live(model, ctx.params, std::move(source), ctx.resolve(ctx.params.motion.bt.directory));
+    if (!args.record.empty()) live.start_recording(args.record);
+    ParamPanel panel(ctx.registry, live.initial_params());
+    float seek_to = 0.0f;
     // with a broker: the same stream as `serve` (headsets, tools, the operator's edits and commands)
     std::unique_ptr<Stream> stream;
     if (!args.mqtt_url.empty()) {
@@ -310,7 +323,7 @@ int gui(const Context& ctx, const GuiArgs& args) {
                                                       .robot_id = args.robot_id,
                                                       .http_port = args.http_port,
                                                       .who = "gui"},
-                                        ctx.params, "sim:" + scenario.name);
+                                        live.initial_params(), source_label);
       stream->start(live);
       std::printf("gui: streaming to %s on %s/\n", stream->settings().server_uri().c_str(), stream->topics().root().c_str());
     }
@@ -411,22 +424,42 @@ int gui(const Context& ctx, const GuiArgs& args) {
         ImGui::TextColored(st.connected ? ImVec4(0.4f, 0.9f, 0.4f, 1) : ImVec4(0.95f, 0.4f, 0.3f, 1), "MQTT %s %s: %ld state sent",
                            stream->settings().server_uri().c_str(), st.connected ? "connected" : "NOT CONNECTED", st.state_sent);
       }
-      std::vector<const char*> names;
-      for (const auto& t : tasks) names.push_back(t.name.c_str());
-      if (!names.empty()) ImGui::Combo("task", &task_index, names.data(), static_cast<int>(names.size()));
-      const char* personas[] = {"naive", "semi", "expert", "mix"};
-      ImGui::Combo("persona", &persona, personas, 4);
-      int seed_i = static_cast<int>(seed);
-      if (ImGui::InputInt("seed", &seed_i)) seed = static_cast<std::uint64_t>(std::max(0, seed_i));
-      if (ImGui::Button("Start")) {
-        if (!tasks.empty()) scenario = tasks[static_cast<std::size_t>(task_index)];
-        scenario.persona = static_cast<PersonaChoice>(persona);
-        live.restart(scenario, seed);
-        if (stream) stream->set_source("sim:" + scenario.name);
-        history.clear();
+      if (live.replaying()) {
+        // the transport of a recording: play / pause, step, seek, loop (speed below)
+        const auto [begin, end] = live.replay_span();
+        if (ImGui::Button(live.paused() ? "Play" : "Pause")) live.set_paused(!live.paused());
+        ImGui::SameLine();
+        if (ImGui::Button("Step") && live.paused()) live.step();
+        ImGui::SameLine();
+        bool loop = live.loop();
+        if (ImGui::Checkbox("loop", &loop)) live.set_loop(loop);
+        if (!ImGui::IsItemActive() && !live.seeking()) seek_to = static_cast<float>(scene->time);
+        ImGui::SliderFloat("time", &seek_to, static_cast<float>(begin), static_cast<float>(end), "%.2f s");
+        if (ImGui::IsItemDeactivatedAfterEdit()) {
+          live.seek(seek_to);
+          history.clear();
+        }
+        if (live.seeking()) ImGui::TextColored(ImVec4(0.95f, 0.8f, 0.3f, 1), "seeking (the stack replays up to %.2f s)", seek_to);
+      } else if (args.robot) {
+        ImGui::TextColored(ImVec4(0.95f, 0.8f, 0.3f, 1), "LIVE ROBOT: the e-stop holds every joint");
+      } else {
+        std::vector<const char*> names;
+        for (const auto& t : tasks) names.push_back(t.name.c_str());
+        if (!names.empty()) ImGui::Combo("task", &task_index, names.data(), static_cast<int>(names.size()));
+        const char* personas[] = {"naive", "semi", "expert", "mix"};
+        ImGui::Combo("persona", &persona, personas, 4);
+        int seed_i = static_cast<int>(seed);
+        if (ImGui::InputInt("seed", &seed_i)) seed = static_cast<std::uint64_t>(std::max(0, seed_i));
+        if (ImGui::Button("Start")) {
+          if (!tasks.empty()) scenario = tasks[static_cast<std::size_t>(task_index)];
+          scenario.persona = static_cast<PersonaChoice>(persona);
+          live.restart(scenario, seed);
+          if (stream) stream->set_source("sim:" + scenario.name);
+          history.clear();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button(live.paused() ? "Resume" : "Stop")) live.set_paused(!live.paused());
       }
-      ImGui::SameLine();
-      if (ImGui::Button(live.paused() ? "Resume" : "Stop")) live.set_paused(!live.paused());
       ImGui::SameLine();
       // the operator's remote, through the behaviour: the trigger starts a handover, reaches now,
       // triggers the transfer or retries a stuck retreat; the e-stop holds every joint and keeps
@@ -444,6 +477,23 @@ int gui(const Context& ctx, const GuiArgs& args) {
       ImGui::PopStyleColor();
       float speed = static_cast<float>(live.speed());
       if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.1fx")) live.set_speed(speed);
+      // record everything the session consumes, sends and decides (docs/recording.md)
+      const std::filesystem::path recording_file = live.recording_file();
+      if (recording_file.empty()) {
+        if (ImGui::Button("Record")) {
+          const auto stamp = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+          char name[64];
+          std::strftime(name, sizeof name, "handover_%Y%m%d_%H%M%S.bag", std::localtime(&stamp));
+          live.start_recording(name);
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("record to a ROS 1 bag in the working folder");
+      } else {
+        ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.12f, 0.12f, 1));
+        if (ImGui::Button("Stop recording")) live.stop_recording();
+        ImGui::PopStyleColor();
+        ImGui::SameLine();
+        ImGui::TextColored(ImVec4(0.95f, 0.4f, 0.3f, 1), "REC %s", recording_file.filename().string().c_str());
+      }
       ImGui::Separator();
       ImGui::Text("view");
       for (int p = 0; p < 5; ++p) {

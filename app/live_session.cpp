@@ -6,12 +6,18 @@
 
 namespace hs::app {
 
-LiveSession::LiveSession(const RobotModel& model, const Params& params, Scenario scenario, std::uint64_t seed,
+LiveSession::LiveSession(const RobotModel& model, const Params& params, SessionSource source,
                          std::filesystem::path bt_directory)
     : model_(model),
       params_(params),
       bt_directory_(std::move(bt_directory)),
-      session_(std::make_unique<Session>(model, params, scenario, seed, bt_directory_)) {
+      spec_(std::move(source)),
+      session_(std::make_unique<Session>(model, params, spec_, bt_directory_)) {
+  params_ = initial_params_ = session_->params();  // a replay runs with the recording's parameters
+  if (const auto* rec = std::get_if<RecordedSource>(&spec_)) {
+    replaying_ = true;
+    replay_span_ = {rec->recording->start(), rec->recording->end()};
+  }
   scene_ = std::make_shared<Scene>(session_->scene());
   thread_ = std::thread([this] { run(); });
 }
@@ -47,8 +53,35 @@ void LiveSession::add_face(const FaceDetection& face) {
 
 void LiveSession::restart(const Scenario& scenario, std::uint64_t seed) {
   std::lock_guard lock(mutex_);
-  restart_ = std::pair{scenario, seed};
+  restart_ = SimulatedSource{scenario, seed};
   wake_.notify_all();
+}
+
+void LiveSession::seek(Seconds t) {
+  std::lock_guard lock(mutex_);
+  seek_ = t;
+  wake_.notify_all();
+}
+
+void LiveSession::step() {
+  std::lock_guard lock(mutex_);
+  step_ = true;
+  wake_.notify_all();
+}
+
+void LiveSession::start_recording(const std::filesystem::path& file) {
+  std::lock_guard lock(mutex_);
+  record_ = file;
+}
+
+void LiveSession::stop_recording() {
+  std::lock_guard lock(mutex_);
+  record_ = std::filesystem::path();
+}
+
+std::filesystem::path LiveSession::recording_file() const {
+  std::lock_guard lock(mutex_);
+  return recording_file_;
 }
 
 void LiveSession::set_paused(bool paused) {
@@ -61,18 +94,38 @@ void LiveSession::set_speed(double speed) { speed_ = std::clamp(speed, 0.05, 20.
 void LiveSession::run() {
   using Clock = std::chrono::steady_clock;
   auto next = Clock::now();
+  const auto publish = [this] {
+    auto scene = std::make_shared<Scene>(session_->scene());
+    std::lock_guard lock(mutex_);
+    scene_ = std::move(scene);
+  };
+  // a fresh session of the same source, with the current parameters (a restart, a seek back)
+  const auto rebuild = [this](const SessionSource& source) {
+    auto fresh = std::make_unique<Session>(model_, params_, source, bt_directory_);
+    if (!std::holds_alternative<RecordedSource>(source)) fresh->set_params(params_, applied_revision_);
+    if (session_->recording()) spdlog::warn("recording {} ends with the restart", recording_file_.string());
+    session_ = std::move(fresh);
+    std::lock_guard lock(mutex_);
+    recording_file_.clear();
+  };
   while (!stop_) {
     // 1. what the GUI and the network asked for, between ticks
     std::deque<std::pair<Params, int>> params;
     std::deque<OperatorInput> presses;
     std::vector<FaceDetection> faces;
-    std::optional<std::pair<Scenario, std::uint64_t>> restart;
+    std::optional<SessionSource> restart;
+    std::optional<Seconds> seek;
+    std::optional<std::filesystem::path> record;
+    bool step = false;
     {
       std::lock_guard lock(mutex_);
       params.swap(param_queue_);
       presses.swap(operator_queue_);
       faces.swap(face_queue_);
       restart.swap(restart_);
+      seek.swap(seek_);
+      record.swap(record_);
+      std::swap(step, step_);
     }
     for (auto& [p, revision] : params) {
       params_ = p;
@@ -81,39 +134,75 @@ void LiveSession::run() {
     }
     if (restart) {
       try {
-        auto fresh = std::make_unique<Session>(model_, params_, restart->first, restart->second, bt_directory_);
-        fresh->set_params(params_, applied_revision_);
-        session_ = std::move(fresh);
+        spec_ = *restart;
+        rebuild(spec_);
       } catch (const std::exception& e) {
         spdlog::error("restart failed, the session keeps running: {}", e.what());
       }
       next = Clock::now();
     }
+    if (record) {
+      try {
+        if (record->empty()) {
+          if (const auto stats = session_->stop_recording())
+            spdlog::info("recorded {}: {} messages, {:.1f} MB", recording_file_.string(), stats->messages, stats->bytes / 1e6);
+          std::lock_guard lock(mutex_);
+          recording_file_.clear();
+        } else {
+          session_->start_recording(*record);
+          std::lock_guard lock(mutex_);
+          recording_file_ = *record;
+        }
+      } catch (const std::exception& e) {
+        spdlog::error("recording not started, the session keeps running: {}", e.what());
+      }
+    }
     for (const auto& op : presses) session_->press(op);
     for (const auto& f : faces) session_->add_face(f);
+    if (seek && replaying_) {
+      // the stack has state: replay from the start (backwards) or from here (forwards), unpaced
+      seeking_ = true;
+      try {
+        if (*seek < session_->now()) rebuild(spec_);
+        while (!stop_ && !session_->finished() && session_->now() + 0.5 * session_->tick_period() < *seek) session_->tick();
+      } catch (const std::exception& e) {
+        spdlog::error("seek failed: {}", e.what());
+      }
+      seeking_ = false;
+      publish();
+      next = Clock::now();
+    }
+    if (replaying_ && loop_ && session_->finished()) {
+      rebuild(spec_);
+      next = Clock::now();
+    }
 
-    if (paused_ || session_->finished()) {
+    if ((paused_ && !step) || session_->finished()) {
+      publish();
       std::unique_lock lock(mutex_);
-      scene_ = std::make_shared<Scene>(session_->scene());
       wake_.wait_for(lock, std::chrono::milliseconds(30));
       next = Clock::now();
       continue;
     }
     // 2. one tick, then the Scene for the readers
     const auto start = Clock::now();
-    session_->tick();
-    auto scene = std::make_shared<Scene>(session_->scene());
-    tick_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-    {
-      std::lock_guard lock(mutex_);
-      scene_ = std::move(scene);
+    try {
+      session_->tick();
+    } catch (const std::exception& e) {
+      // bad data in a recording must not take the session down: report it and pause
+      spdlog::error("tick at {:.3f} s failed, paused: {}", session_->now(), e.what());
+      paused_ = true;
     }
+    tick_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    publish();
+    if (step) continue;
     // 3. sleep to the absolute deadline of the next tick
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(session_->tick_period() / speed_));
     const auto now = Clock::now();
     if (next < now - std::chrono::milliseconds(200)) next = now;  // fell behind: do not try to catch up
     std::this_thread::sleep_until(next);
   }
+  if (session_->recording()) session_->stop_recording();
 }
 
 }  // namespace hs::app

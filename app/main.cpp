@@ -85,6 +85,8 @@ int main(int argc, char** argv) {
   auto* o_seed = sim_cmd->add_option("--seed", seed, "random seed (default: the scenario's)");
   std::string depth_png;
   sim_cmd->add_option("--depth-png", depth_png, "write the last depth camera frame as a false-colour PNG");
+  std::string sim_record;
+  sim_cmd->add_option("--record", sim_record, "also record the run to this ROS 1 bag (docs/recording.md)");
 
   // snapshot
   auto* snap_cmd = cli.add_subcommand("snapshot", "render one frame off-screen (no display needed) to a PNG");
@@ -92,11 +94,13 @@ int main(int argc, char** argv) {
   std::string snap_scenario = snap.scenario.string(), snap_out = snap.out.string();
   std::uint64_t snap_seed = 0;
   snap_cmd->add_option("--scenario", snap_scenario, "scenario YAML")->capture_default_str();
-  snap_cmd->add_option("--time", snap.time, "simulated time of the frame [s]")->capture_default_str();
+  snap_cmd->add_option("--time", snap.time, "session time of the frame [s] (simulated, or into the recording)")->capture_default_str();
   snap_cmd->add_option("--camera", snap.camera, "operator | participant | top | side | robot-eye")->capture_default_str();
   snap_cmd->add_option("--size", snap.size, "WIDTHxHEIGHT")->capture_default_str();
   snap_cmd->add_option("--out", snap_out, "output PNG")->capture_default_str();
   auto* o_snap_seed = snap_cmd->add_option("--seed", snap_seed, "random seed (default: the scenario's)");
+  std::string snap_recording;
+  snap_cmd->add_option("--recording", snap_recording, "replay this recording (a ROS 1 bag) up to --time instead of the scenario");
 
   // gui
   auto* gui_cmd = cli.add_subcommand("gui", "the studio window on the simulator (the default without a subcommand)");
@@ -122,6 +126,10 @@ int main(int argc, char** argv) {
   gui_cmd->add_option("--robot-id", gargs.robot_id, "with --mqtt: robot name (a topic level)")->capture_default_str();
   auto* o_gui_http = gui_cmd->add_option("--http-port", gui_http_port, "with --mqtt: HTTP asset port (0: any free port)")
                          ->check(CLI::Range(0, 65535));
+  std::string gui_recording, gui_record;
+  gui_cmd->add_option("--recording", gui_recording, "replay this recording (play, pause, step, seek, speed, loop)");
+  gui_cmd->add_option("--record", gui_record, "record the session from the start to this ROS 1 bag");
+  gui_cmd->add_flag("--robot", gargs.robot, "run on the live robot over ROS 1 (ROS_MASTER_URI)");
 
   // predict
   auto* pred_cmd = cli.add_subcommand("predict", "run the OTP predictor offline on a CSV of hand positions");
@@ -141,6 +149,40 @@ int main(int argc, char** argv) {
   std::string bag_file;
   bag_info_cmd->add_option("FILE", bag_file, "the bag")->required();
   bag_info_cmd->add_flag("--json", bag_args.json, "the summary as JSON");
+
+  // record
+  auto* rec_cmd = cli.add_subcommand("record", "run a scenario on the simulator and record it to a ROS 1 bag (docs/recording.md)");
+  RecordArgs rec_args;
+  std::string rec_scenario = rec_args.scenario.string(), rec_out = rec_args.out.string();
+  double rec_duration = 0;
+  std::uint64_t rec_seed = 0;
+  rec_cmd->add_option("--scenario", rec_scenario, "scenario YAML")->capture_default_str();
+  auto* o_rec_duration = rec_cmd->add_option("--duration", rec_duration, "simulated seconds (default: the scenario's)")
+                             ->check(CLI::Range(0.01, 86400.0));
+  auto* o_rec_seed = rec_cmd->add_option("--seed", rec_seed, "random seed (default: the scenario's)");
+  rec_cmd->add_option("--out", rec_out, "the bag written")->capture_default_str();
+  rec_cmd->add_flag("--robot", rec_args.robot, "record the live robot over ROS 1 (ROS_MASTER_URI) until --duration or Ctrl-C");
+  rec_cmd->add_option("--compression", rec_args.compression, "chunk compression: lz4 | bz2 | none")
+      ->check(CLI::IsMember({"lz4", "bz2", "none"}))
+      ->capture_default_str();
+
+  // rerun
+  auto* rerun_cmd = cli.add_subcommand("rerun", "replay a recording's sensor data into the stack with other parameters and "
+                                                "report per handover where the decisions differ (docs/recording.md)");
+  RerunArgs rerun_args;
+  std::string rerun_file, rerun_with, rerun_out = rerun_args.out.string();
+  rerun_cmd->add_option("FILE", rerun_file, "the recording (ROS 1 bag)")->required();
+  rerun_cmd->add_option("--with", rerun_with, "parameter YAML laid over the recorded parameters (none: the recorded ones, "
+                                              "which must reproduce the recorded decisions)");
+  rerun_cmd->add_option("--out", rerun_out, "output folder (summary.json, report.md, CSV, phases.png)")->capture_default_str();
+
+  // annotate
+  auto* ann_cmd = cli.add_subcommand("annotate", "per handover of a recording: phase start times, reaction and transfer "
+                                                 "times, trigger modality, as CSV (the thesis's measures)");
+  AnnotateArgs ann_args;
+  std::string ann_file, ann_out = ann_args.out.string();
+  ann_cmd->add_option("FILE", ann_file, "the recording (ROS 1 bag)")->required();
+  ann_cmd->add_option("--out", ann_out, "the CSV written")->capture_default_str();
 
   // eval-tracking
   auto* evt = cli.add_subcommand("eval-tracking", "score the hand tracker on the simulator (tasks x personas x seeds x hard cases)");
@@ -181,6 +223,8 @@ int main(int argc, char** argv) {
   int evl_threads = 0;
   add_eval_options(evl, evl_args, evl_out);
   evl->add_option("--threads", evl_threads, "worker threads (0: every core)")->capture_default_str();
+  std::string evl_record;
+  evl->add_option("--record", evl_record, "also record every trial to a ROS 1 bag in this folder (large: ~20 MB/s simulated)");
 
   // reach-map
   auto* rmap = cli.add_subcommand("reach-map", "reachability of one arm (BT + AT from the zero pose to every grid target, thesis 7.3.1)");
@@ -209,6 +253,10 @@ int main(int argc, char** argv) {
   auto* o_serve_seed = serve_cmd->add_option("--seed", serve_seed, "first random seed (default: the scenario's)");
   serve_cmd->add_option("--mqtt-config", serve_config, "connection settings: user, password file/variable, TLS, HTTP")
       ->capture_default_str();
+  std::string serve_recording;
+  serve_cmd->add_option("--recording", serve_recording, "stream this recording (a ROS 1 bag, replayed into the stack, looped) "
+                                                        "instead of the simulator");
+  serve_cmd->add_flag("--robot", serve_args.robot, "stream the live robot over ROS 1 (ROS_MASTER_URI) instead of the simulator");
   std::string serve_anchor;
   serve_cmd->add_option("--anchor", serve_anchor, "a stored anchor (anchor detect / set) published retained");
   auto* o_serve_http = serve_cmd->add_option("--http-port", serve_http_port, "HTTP asset port (0: any free port)")
@@ -296,17 +344,21 @@ int main(int argc, char** argv) {
       if (*o_duration) sargs.duration = duration;
       if (*o_seed) sargs.seed = seed;
       sargs.depth_png = depth_png;
+      sargs.record = sim_record;
       return sim(ctx, sargs);
     }
     if (*snap_cmd) {
       snap.scenario = snap_scenario;
       snap.out = snap_out;
       if (*o_snap_seed) snap.seed = snap_seed;
+      snap.recording = snap_recording;
       return snapshot(ctx, snap);
     }
     if (*gui_cmd || cli.get_subcommands().empty()) {
       gargs.scenario = gui_scenario;
       gargs.screenshot = gui_shot;
+      gargs.recording = gui_recording;
+      gargs.record = gui_record;
       gargs.mqtt_config = gui_mqtt_config;
       if (*o_gui_http) gargs.http_port = gui_http_port;
       if (*o_gui_seed) gargs.seed = gui_seed;
@@ -336,6 +388,24 @@ int main(int argc, char** argv) {
       bag_args.file = bag_file;
       return bag_info(ctx, bag_args);
     }
+    if (*rec_cmd) {
+      rec_args.scenario = rec_scenario;
+      rec_args.out = rec_out;
+      if (*o_rec_duration) rec_args.duration = rec_duration;
+      if (*o_rec_seed) rec_args.seed = rec_seed;
+      return record(ctx, rec_args);
+    }
+    if (*rerun_cmd) {
+      rerun_args.file = rerun_file;
+      rerun_args.with = rerun_with;
+      rerun_args.out = rerun_out;
+      return rerun(ctx, rerun_args);
+    }
+    if (*ann_cmd) {
+      ann_args.file = ann_file;
+      ann_args.out = ann_out;
+      return annotate_recording(ctx, ann_args);
+    }
     if (*evt) {
       evt_args.out = evt_out;
       return eval_tracking(ctx, evt_args, evt_conditions);
@@ -351,7 +421,7 @@ int main(int argc, char** argv) {
     }
     if (*evl) {
       evl_args.out = evl_out;
-      return evaluate(ctx, evl_args, evl_threads);
+      return evaluate(ctx, evl_args, evl_threads, evl_record);
     }
     if (*rmap) {
       rmap_args.out = rmap_out;
@@ -364,6 +434,7 @@ int main(int argc, char** argv) {
       if (*o_serve_seed) serve_args.seed = serve_seed;
       if (*o_serve_http) serve_args.http_port = serve_http_port;
       serve_args.anchor_file = serve_anchor;
+      serve_args.recording = serve_recording;
       return serve(ctx, serve_args);
     }
     if (*anc) {

@@ -366,3 +366,34 @@ behavior:
   face_reference_height: 1.6  # face height that needs no torso tilt [m] range 0.5..2.5 (live)
   chest_below_face: 0.35  # the gaze's chest target: this far below the face (below face_reference_height while no face is seen) [m] range 0..1 (live)
   torso_rate: 10  # torso orientation commands while approaching [Hz] range 0.5..100 (live)
+ros:
+  topics:
+    joint_states: "/joint_states"  # joint states in (sensor_msgs/JointState)
+    wrench_right: "/meka_ros_pub/m3loadx6_ma29_lo/wrench"  # right wrist F/T sensor (geometry_msgs/WrenchStamped)
+    wrench_left: "/meka_ros_pub/m3loadx6_ma30_lo/wrench"  # left wrist F/T sensor (geometry_msgs/WrenchStamped)
+    depth_points: "/xtion/depth_registered/points"  # organised depth cloud of the hand camera (sensor_msgs/PointCloud2)
+    depth_info: "/xtion/depth_registered/camera_info"  # intrinsics of the hand camera (sensor_msgs/CameraInfo)
+    tf: "/tf"  # transforms; the hand camera's pose in the base frame at capture (tf2_msgs/TFMessage)
+    skeletons: "/openpose/keypoints"  # body keypoints, one table cloud per person (sensor_msgs/PointCloud2)
+    faces: "/openface2/faces"  # faces with gaze directions as a table cloud (sensor_msgs/PointCloud2)
+    people: "/people_tracker/positions"  # laser person tracks as a table cloud (sensor_msgs/PointCloud2)
+    operator_input: "/hand_over/operator"  # the operator's remote: buttons start, e-stop, release (sensor_msgs/Joy)
+    carried_object: "/hand_over/carried_object"  # pose of the object while the robot holds it (geometry_msgs/PoseStamped)
+    trajectory_command: "/meka_roscontrol/{controller}_position_trajectory_controller/command"  # joint trajectory controller command topic; {controller} is replaced (trajectory_msgs/JointTrajectory)
+    hand_command: "/hand_over/hand_command"  # hand open/close/stop with stiffness (std_msgs/String, JSON)
+    emergency_stop: "/hand_over/emergency_stop"  # emergency stop and its release (std_msgs/Bool)
+    session: "/hand_over/session"  # a recording's header: source, seed, joint names, time origin (std_msgs/String, JSON)
+    arm_stiffness: "/hand_over/arm_stiffness"  # stiffness of both arms, 0..1 (std_msgs/Float64)
+    phase: "/hand_over/phase"  # phase transitions with time and cause (std_msgs/String, JSON)
+    otp_static: "/otpprediction/static"  # static OTP (geometry_msgs/PointStamped)
+    otp_dynamic: "/otpprediction/dynamic"  # dynamic OTP (geometry_msgs/PointStamped)
+    otp_integrated: "/otpprediction/integrated"  # integrated OTP (geometry_msgs/PointStamped)
+    hand_track: "/hand_over/hand_track"  # tracked hand position (geometry_msgs/PointStamped)
+    gaze_target: "/gaze_relay/target_point"  # the gaze relay's target (geometry_msgs/PointStamped)
+    params: "/hand_over/params"  # parameter revisions (std_msgs/String: JSON with the YAML)
+    sim_object: "/simulator/object"  # simulator truth: the object's pose (geometry_msgs/PoseStamped)
+    sim_events: "/simulator/events"  # simulator truth: what the simulated person did, who holds the object (std_msgs/String, JSON)
+  stale_timeout: 0.2  # live robot: inputs older than this stop the robot safely (hold, keep the grasp) [s] range 0.01..5
+  connect_timeout: 5  # live robot: how long to wait for the ROS master [s] range 0.1..120
+  hold_time: 0.25  # live robot: a safe stop's hold trajectory reaches the last known positions in this [s] range 0.01..2
+  node_name: "handover_studio"  # live robot: the ROS node name

@@ -46,7 +46,10 @@ add_library(hs_core
   src/gaze/head_controller.cpp
   src/gesture/gestures.cpp
   src/behavior/behavior.cpp
+  src/io/annotation.cpp
   src/io/bag.cpp
+  src/io/recording.cpp
+  src/io/ros_messages.cpp
   src/io/csv.cpp
 )
 add_library(hs::core ALIAS hs_core)
@@ -55,7 +58,7 @@ target_include_directories(hs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(hs_core
   PUBLIC Eigen3::Eigen hs::kdl
   PRIVATE urdfdom::urdfdom_model fcl assimp::assimp yaml-cpp tinyxml2 console_bridge)
-# rosbag only inside src/io/bag.cpp
+# rosbag and the ROS message headers only inside src/io/
 target_link_libraries(hs_core PRIVATE hs::rosbag)
 # PCL only inside src/perception/pcl_stepper.cpp (its headers cost ~7 s and 0.7 GB per unit)
 find_package(PCL REQUIRED COMPONENTS common kdtree search features)
@@ -69,3 +72,13 @@ find_package(ompl REQUIRED)
 target_include_directories(hs_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(hs_core PRIVATE ${OMPL_LIBRARIES})
 hs_warnings(hs_core)
+
+# ---- the shared trajectory check (simulator and live robot) and HS_WITH_ROS ------------------------
+target_sources(hs_core PRIVATE src/model/trajectory_check.cpp)
+if(HS_WITH_ROS)
+  # roscpp only inside src/io/ros_robot.cpp; HS_WITH_ROS=1 lets app code offer the live source
+  target_sources(hs_core PRIVATE src/io/ros_robot.cpp)
+  target_compile_definitions(hs_core PUBLIC HS_WITH_ROS=1)
+  target_link_libraries(hs_core PRIVATE hs::roscpp spdlog::spdlog)
+endif()
+# ---- end HS_WITH_ROS ---------------------------------------------------------------------------------

@@ -12,7 +12,9 @@ packages=(
   libpaho-mqtt-dev libpaho-mqttpp-dev mosquitto mosquitto-clients openssl
   nlohmann-json3-dev libcli11-dev libspdlog-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  librosbag-storage-dev python3-rosbag python3-sensor-msgs python3-geometry-msgs
+  librosbag-storage-dev libstd-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev
+  libtf2-msgs-dev libroscpp-dev ros-core
+  python3-rosbag python3-rospy python3-sensor-msgs python3-geometry-msgs python3-trajectory-msgs python3-tf2-msgs
   xvfb xauth
   chromium
 )

@@ -26,6 +26,7 @@ hs_test_suite(hs_unit_tests LIBS hs::core SOURCES
   unit/model/chain_test.cpp
   unit/model/collision_test.cpp
   unit/prediction/otp_test.cpp
+  unit/io/annotation_test.cpp
   unit/io/bag_test.cpp
   unit/io/csv_test.cpp
   unit/motion/base_trajectory_test.cpp
@@ -118,6 +119,15 @@ hs_test_suite(hs_evaluate_tests LIBS hs::core SOURCES
 )
 target_include_directories(hs_evaluate_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 
+# Recordings (hs/io/recording.hpp) end to end: a simulated session recorded to a ROS 1 bag and
+# replayed into a fresh stack (the same Scenes, the same decisions), other parameters, parameter
+# edits, a bag written by Debian's python3 rosbag, broken bags.
+hs_test_suite(hs_recording_tests LIBS hs::core SOURCES
+  integration/recording_test.cpp
+  ${PROJECT_SOURCE_DIR}/app/session.cpp
+)
+target_include_directories(hs_recording_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+
 # mr_bridge/: the protocol's encoders and decoders, the validation of incoming messages, the
 # publish queues, the connection settings and the HTTP asset server, all in memory.
 hs_test_suite(hs_mr_tests LIBS hs::mr SOURCES unit/mr/codec_test.cpp)
@@ -175,3 +185,20 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs aruco)
 hs_test_suite(hs_mr_anchor_tests LIBS hs::mr SOURCES unit/mr/anchor_test.cpp)
 target_link_libraries(hs_mr_anchor_tests PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_aruco)
 target_include_directories(hs_mr_anchor_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# ---- HS_WITH_ROS: the live robot source (core/src/io/ros_robot.cpp) against a real ROS master ----
+# Each test starts Debian's rosmaster on a free loopback port and a fake robot (rospy,
+# integration/fake_robot.py): joint states in, trajectories out, limits, the safe stop, no master.
+# `ctest -L ros` runs them.
+if(HS_WITH_ROS)
+  find_program(ROSMASTER_EXE rosmaster PATHS /usr/bin)
+  if(ROSMASTER_EXE AND EXISTS /usr/bin/python3)
+    hs_test_suite(hs_ros_tests LIBS hs::core hs::mr LABELS ros SOURCES integration/ros_robot_test.cpp)
+    target_link_libraries(hs_ros_tests PRIVATE spdlog::spdlog)
+    target_compile_definitions(hs_ros_tests PRIVATE HS_ROSMASTER="${ROSMASTER_EXE}"
+                                                    HS_FAKE_ROBOT="${CMAKE_CURRENT_SOURCE_DIR}/integration/fake_robot.py")
+  else()
+    message(WARNING "rosmaster not found: the live robot tests (hs_ros_tests) are not built (apt install ros-core python3-rospy)")
+  endif()
+endif()
+# ---- end HS_WITH_ROS ---------------------------------------------------------------------------------

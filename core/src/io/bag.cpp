@@ -1,6 +1,7 @@
 #include "hs/io/bag.hpp"
 
 #include "hs/common/error.hpp"
+#include "io/bag_open.hpp"
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -20,13 +21,10 @@ constexpr char kMagic[] = "#ROSBAG V";
 
 }  // namespace
 
-BagSummary summarize_bag(const std::filesystem::path& path) {
+void open_bag_for_reading(rosbag::Bag& bag, const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError({name}, "no such bag file");
-  BagSummary out;
-  out.path = path;
-  out.bytes = std::filesystem::file_size(path, ec);
   {
     std::ifstream in(path, std::ios::binary);
     std::string head(sizeof kMagic - 1, '\0');
@@ -34,8 +32,36 @@ BagSummary summarize_bag(const std::filesystem::path& path) {
       throw InputError({name}, "not a ROS 1 bag (it does not start with \"#ROSBAG V\")");
   }
   try {
-    rosbag::Bag bag;
     bag.open(name, rosbag::bagmode::Read);
+  } catch (...) {
+    rethrow_as_bag_error(name);
+  }
+}
+
+void rethrow_as_bag_error(const std::string& name) {
+  try {
+    throw;
+  } catch (const InputError&) {
+    throw;
+  } catch (const rosbag::BagUnindexedException&) {
+    throw InputError({name}, "the bag has no index (it was not closed: truncated, or the recorder was killed); "
+                             "`rosbag reindex` can rebuild it");
+  } catch (const rosbag::BagException& e) {
+    throw InputError({name}, std::string("cannot read the bag (truncated or damaged?): ") + e.what());
+  } catch (const std::exception& e) {  // e.g. a chunk that does not decompress
+    throw InputError({name}, std::string("cannot read the bag: ") + e.what());
+  }
+}
+
+BagSummary summarize_bag(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  BagSummary out;
+  out.path = path;
+  rosbag::Bag bag;
+  open_bag_for_reading(bag, path);
+  std::error_code ec;
+  out.bytes = std::filesystem::file_size(path, ec);
+  try {
     out.version = bag.getMajorVersion() * 100 + bag.getMinorVersion();
     rosbag::View view(bag);
     struct Acc {
@@ -69,13 +95,8 @@ BagSummary summarize_bag(const std::filesystem::path& path) {
       out.topics.push_back(std::move(t));
     }
     if (!any) out.warnings.push_back("the bag holds no messages");
-  } catch (const rosbag::BagUnindexedException&) {
-    throw InputError({name}, "the bag has no index (it was not closed: truncated, or the recorder was killed); "
-                             "`rosbag reindex` can rebuild it");
-  } catch (const rosbag::BagException& e) {
-    throw InputError({name}, std::string("cannot read the bag (truncated or damaged?): ") + e.what());
-  } catch (const std::exception& e) {  // e.g. a chunk that does not decompress
-    throw InputError({name}, std::string("cannot read the bag: ") + e.what());
+  } catch (...) {
+    rethrow_as_bag_error(name);
   }
   return out;
 }

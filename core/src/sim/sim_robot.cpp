@@ -2,10 +2,10 @@
 
 #include "hs/common/error.hpp"
 #include "hs/model/chain.hpp"
+#include "hs/model/trajectory_check.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace hs {
 
@@ -13,15 +13,7 @@ SimRobot::SimRobot(const RobotModel& model, const Params& params, const VecX& in
     : model_(model), params_(params.sim.robot), q_(initial_q), qd_(VecX::Zero(initial_q.size())), q_des_(initial_q) {
   HS_ASSERT(initial_q.size() == model.num_variables(), "initial state of the wrong size");
   const FrameNames& f = params.model.frames;
-  const auto arm = [&](const std::string& tip) { return model.chain(f.torso_upper, tip).model_variables(); };
-  groups_["right_arm"] = arm(f.handover_right);
-  groups_["left_arm"] = arm(f.handover_left);
-  const KinematicChain body = model.chain(f.base, f.torso_upper);
-  for (int v : body.model_variables()) {
-    const Joint& j = model.joints()[static_cast<std::size_t>(model.variable_joints()[static_cast<std::size_t>(v)])];
-    groups_[j.type == JointType::kPrismatic ? "lift" : "torso"].push_back(v);
-  }
-  groups_["head"] = model.subtree_variables(model.require_link(f.head_base), true);
+  groups_ = controller_groups(model, f);
   for (Side side : {Side::kRight, Side::kLeft}) {
     std::vector<int> vars;
     hs::hand_variable(model, f, side, &vars);
@@ -54,51 +46,22 @@ SimRobot::SimRobot(const RobotModel& model, const Params& params, const VecX& in
 
 std::optional<std::string> SimRobot::command(Seconds now, const JointTrajectory& t) {
   if (estop_) return t.controller + ": emergency stop active";
-  const auto g = groups_.find(t.controller);
-  if (g == groups_.end()) return "unknown controller '" + t.controller + "'";
-  const auto& vars = g->second;
-  if (t.points.empty()) return t.controller + ": trajectory without points";
-  // map the trajectory's joints onto the controller's
-  std::vector<int> slot(t.joints.size(), -1);
-  for (std::size_t i = 0; i < t.joints.size(); ++i) {
-    const auto v = model_.variable_index(t.joints[i]);
-    const auto it = v ? std::find(vars.begin(), vars.end(), *v) : vars.end();
-    if (it == vars.end()) return t.controller + ": joint '" + t.joints[i] + "' does not belong to it";
-    slot[i] = static_cast<int>(it - vars.begin());
-  }
+  std::vector<int> slot;
+  if (auto why = check_trajectory(model_, groups_, t, &slot)) return why;
+  // full-size points for the controller: joints the trajectory leaves out keep their positions
+  const auto& vars = groups_.at(t.controller);
   const JtcSample current = jtc_.at(t.controller).sample(now);
   std::vector<TrajectoryPoint> full;
-  Seconds previous = 0;
   for (std::size_t k = 0; k < t.points.size(); ++k) {
     const auto& p = t.points[k];
-    if (p.positions.size() != static_cast<Eigen::Index>(t.joints.size()))
-      return t.controller + ": point " + std::to_string(k) + " has " + std::to_string(p.positions.size()) +
-             " positions for " + std::to_string(t.joints.size()) + " joints";
-    if (p.velocities.size() != 0 && p.velocities.size() != p.positions.size())
-      return t.controller + ": point " + std::to_string(k) + " has a velocity vector of the wrong size";
-    if (!std::isfinite(p.time_from_start) || p.time_from_start < previous || (k == 0 && p.time_from_start <= 0))
-      return t.controller + ": point " + std::to_string(k) + " time_from_start must increase and be positive";
-    previous = p.time_from_start;
     TrajectoryPoint fp;
     fp.time_from_start = p.time_from_start;
     fp.positions = k == 0 ? current.position : full.back().positions;
     const bool with_velocity = p.velocities.size() != 0;
     if (with_velocity) fp.velocities = VecX::Zero(static_cast<Eigen::Index>(vars.size()));
     for (std::size_t i = 0; i < t.joints.size(); ++i) {
-      const double x = p.positions[static_cast<Eigen::Index>(i)];
-      const int v = vars[static_cast<std::size_t>(slot[i])];
-      if (!std::isfinite(x) || x < lower_[v] - 1e-9 || x > upper_[v] + 1e-9) {
-        std::ostringstream os;
-        os << t.controller << ": " << t.joints[i] << " target " << x << " outside [" << lower_[v] << ", " << upper_[v]
-           << "]";
-        return os.str();
-      }
-      fp.positions[slot[i]] = x;
-      if (with_velocity) {
-        const double vel = p.velocities[static_cast<Eigen::Index>(i)];
-        if (!std::isfinite(vel)) return t.controller + ": " + t.joints[i] + " velocity is not finite";
-        fp.velocities[slot[i]] = vel;
-      }
+      fp.positions[slot[i]] = p.positions[static_cast<Eigen::Index>(i)];
+      if (with_velocity) fp.velocities[slot[i]] = p.velocities[static_cast<Eigen::Index>(i)];
     }
     full.push_back(std::move(fp));
   }

@@ -35,7 +35,8 @@ SimWorld::SimWorld(const RobotModel& model, const Params& params, const Scenario
     : model_(model),
       params_(params),
       scenario_(scenario),
-      dt_(1.0 / params.sim.robot.rate),
+      dt_ns_(ns_from_seconds(1.0 / params.sim.robot.rate)),
+      dt_(seconds_from_ns(dt_ns_)),
       rng_(seed),
       ft_rng_(rng_.fork("ft")),
       detector_rng_(rng_.fork("detector")),
@@ -309,7 +310,7 @@ void SimWorld::capture(Seconds t) {
 }
 
 void SimWorld::tick() {
-  const Seconds t = static_cast<double>(tick_ + 1) * dt_;
+  const Seconds t = seconds_from_ns((tick_ + 1) * dt_ns_);
   // the person reacts to what was there a moment ago
   human_.step(t, dt_, view());
   // hands stop on the object

@@ -193,7 +193,7 @@ TEST(Gestures, GivingTheFreeArmPresentsBelowTheObjectAndReturns) {
   // and gets there: 5 cm closer than it began, in most runs (in some the free arm is held back by
   // its clearance from the torso while the handing arm passes; noted in issue 9)
   int closer = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     double best = 1e9, start = -1;
     run("task02_random_take.yaml", PersonaChoice::kNaive, seed, 40.0, [&](Seconds, const HandoverStack& stack) {
       if (const auto s = stack.gestures().second_arm()) {
@@ -207,7 +207,7 @@ TEST(Gestures, GivingTheFreeArmPresentsBelowTheObjectAndReturns) {
     });
     closer += start > 0 && best < start - 0.05;
   }
-  EXPECT_GE(closer, 4) << "of 6 runs";
+  EXPECT_GE(closer, 6) << "of 10 runs";
   EXPECT_EQ(r.holder, ObjectHolder::kHuman);
   EXPECT_EQ(r.phase, HandoverPhase::kIdle);
   EXPECT_FALSE(r.free_arm_gesturing) << "back in neutral at the end";

@@ -84,6 +84,13 @@ struct PersonTrack {
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
 };
 
+/// The operator's buttons (the thesis's wireless e-stop remote): one-shot presses.
+struct OperatorInput {
+  bool start = false;           ///< start the handover / reach now / trigger the transfer / retry
+  bool emergency_stop = false;  ///< hold every joint, keep the grasp
+  bool release = false;         ///< leave the emergency stop
+};
+
 /// Everything that arrived in (begin, end].
 struct SensorBatch {
   Seconds begin = 0;

@@ -1,12 +1,20 @@
 // Vocabulary shared by every module: time, sides, handover types.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
 #include <string_view>
 
 namespace hs {
 
 /// Time in seconds since the start of a session (simulated or wall clock, see Source).
 using Seconds = double;
+
+/// Times on a nanosecond grid, the resolution of ROS time. A clock that counts whole nanoseconds
+/// and converts with `seconds_from_ns` survives a trip through a recording bit for bit, because
+/// `ns_from_seconds(seconds_from_ns(n)) == n` for any session shorter than a month.
+inline Seconds seconds_from_ns(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+inline std::int64_t ns_from_seconds(Seconds t) { return std::llround(t * 1e9); }
 
 enum class Side { kRight, kLeft };
 inline constexpr std::string_view kSideNames[] = {"right", "left"};

@@ -9,6 +9,7 @@
 #include "hs/params/motion.hpp"
 #include "hs/params/perception.hpp"
 #include "hs/params/prediction.hpp"
+#include "hs/params/ros.hpp"
 #include "hs/params/sim.hpp"
 #include "hs/params/transfer.hpp"
 
@@ -25,6 +26,7 @@ struct Params {
   GazeParams gaze;
   GestureParams gesture;
   BehaviorParams behavior;
+  RosParams ros;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -38,6 +40,7 @@ struct Params {
     v.group("gaze", s.gaze);
     v.group("gesture", s.gesture);
     v.group("behavior", s.behavior);
+    v.group("ros", s.ros);
   }
 };
 

@@ -60,7 +60,7 @@ class SimWorld final : public Source {
   SimWorld(const RobotModel& model, const Params& params, const Scenario& scenario, std::uint64_t seed);
 
   std::string name() const override { return "simulator: " + scenario_.name; }
-  Seconds now() const override { return static_cast<double>(tick_) * dt_; }
+  Seconds now() const override { return seconds_from_ns(tick_ * dt_ns_); }
   SensorBatch advance(Seconds until) override;
   void send(const Commands& commands) override;
   std::vector<CommandRejection> take_rejections() override;
@@ -105,8 +105,9 @@ class SimWorld final : public Source {
   const RobotModel& model_;
   Params params_;
   Scenario scenario_;
+  std::int64_t dt_ns_;  // the physics step on the nanosecond grid (recordings keep times exact)
   double dt_;
-  long tick_ = 0;
+  std::int64_t tick_ = 0;
   Rng rng_;
   Rng ft_rng_, detector_rng_, lidar_rng_;
   SimRobot robot_;

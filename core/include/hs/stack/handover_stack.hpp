@@ -19,13 +19,6 @@
 
 namespace hs {
 
-/// The operator's buttons (the thesis's wireless e-stop remote): one-shot presses.
-struct OperatorInput {
-  bool start = false;           ///< start the handover / reach now / trigger the transfer / retry
-  bool emergency_stop = false;  ///< hold every joint, keep the grasp
-  bool release = false;         ///< leave the emergency stop
-};
-
 class HandoverStack {
  public:
   HandoverStack(const RobotModel& model, const Params& params, const std::filesystem::path& bt_directory);
