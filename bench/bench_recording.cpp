@@ -135,14 +135,16 @@ const fs::path& written_bag() {
   return file;
 }
 
-// Tick by tick, as a replay reads it: every message back to the stack's values.
+// Tick by tick, as a replay reads it (one pass, Recording::Cursor): every message back to the
+// stack's values.
 void BM_read_hs(benchmark::State& state) {
   const fs::path& file = written_bag();
   const Recording rec(file, Params{}.ros.topics, floka().variable_names());
   double messages = 0;
   for (auto _ : state) {
-    for (Seconds t = 0; t < rec.end() - 1e-9; t += 0.01) {
-      const TickRecord r = rec.read(t, t + 0.01);
+    Recording::Cursor cursor(rec, 0.0);
+    for (std::int64_t tick = 1; seconds_from_ns(tick * 10'000'000) <= rec.end() + 1e-9; ++tick) {
+      const TickRecord r = cursor.next(seconds_from_ns(tick * 10'000'000));
       messages += static_cast<double>(r.batch.joints.size() + r.batch.wrenches.size() + 3 * r.batch.clouds.size());
       benchmark::DoNotOptimize(r);
     }

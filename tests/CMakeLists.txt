@@ -125,7 +125,9 @@ target_include_directories(hs_evaluate_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 hs_test_suite(hs_recording_tests LIBS hs::core SOURCES
   integration/recording_test.cpp
   ${PROJECT_SOURCE_DIR}/app/session.cpp
+  ${PROJECT_SOURCE_DIR}/app/live_session.cpp
 )
+target_link_libraries(hs_recording_tests PRIVATE spdlog::spdlog)
 target_include_directories(hs_recording_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 
 # mr_bridge/: the protocol's encoders and decoders, the validation of incoming messages, the

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,6 +69,63 @@ TEST(Cli, BagInfo) {
   r = run("bag info " + kData + "/params_good.yaml");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("not a ROS 1 bag"), std::string::npos) << r.output;
+  std::system(("rm -rf " + dir).c_str());
+}
+
+// record a short scenario, rerun it (the recorded parameters reproduce it; other ones differ),
+// annotate it, render it at a time; bad input exits 2 naming what is wrong
+TEST(Cli, RecordRerunAnnotateSnapshot) {
+  char tmpl[] = "/tmp/hs_cli_rec_XXXXXX";
+  const std::string dir = ::mkdtemp(tmpl);
+  const std::string bag = dir + "/t.bag";
+  Outcome r = run("record --scenario config/scenarios/task01_random_give.yaml --duration 12 --seed 3 --out " + bag);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("depth clouds"), std::string::npos) << r.output;
+  r = run("bag info --json " + bag);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto info = nlohmann::json::parse(r.output);
+  EXPECT_NEAR(info["duration_s"].get<double>(), 12.0, 0.02);
+
+  r = run("rerun " + bag + " --out " + dir + "/same");
+  EXPECT_EQ(r.status, 0) << r.output;
+  auto summary = nlohmann::json::parse(std::ifstream(dir + "/same/summary.json"));
+  EXPECT_TRUE(summary["decisions_identical"].get<bool>()) << r.output;
+  EXPECT_EQ(summary["handovers"], summary["same"]);
+  EXPECT_GE(summary["handovers"].get<int>(), 1) << r.output;
+
+  std::ofstream(dir + "/late.yaml") << "transfer:\n  visual:\n    distance: 0.02\n";
+  r = run("rerun " + bag + " --with " + dir + "/late.yaml --out " + dir + "/late");
+  EXPECT_EQ(r.status, 0) << r.output;
+  summary = nlohmann::json::parse(std::ifstream(dir + "/late/summary.json"));
+  EXPECT_GE(summary["different"].get<int>(), 1) << r.output;
+  for (const char* f : {"handovers.json", "report.md", "recorded.csv", "rerun.csv", "phases.png"})
+    EXPECT_TRUE(std::ifstream(dir + "/late/" + f).good()) << f;
+
+  r = run("annotate " + bag + " --out " + dir + "/a.csv");
+  EXPECT_EQ(r.status, 0) << r.output;
+  std::ifstream csv(dir + "/a.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  EXPECT_EQ(header.rfind("handover,outcome,", 0), 0u) << header;
+  EXPECT_EQ(row.rfind("1,", 0), 0u) << row;
+
+  r = run("snapshot --recording " + bag + " --time 6 --size 320x240 --out " + dir + "/s.png");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("t = 6.00 s"), std::string::npos) << r.output;
+  r = run("snapshot --recording " + bag + " --time 60 --out " + dir + "/s.png");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("outside the recording"), std::string::npos) << r.output;
+
+  r = run("rerun " + kData + "/params_good.yaml");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("not a ROS 1 bag"), std::string::npos) << r.output;
+  std::ofstream(dir + "/bad.yaml") << "transfer:\n  visual:\n    distance: -3\n";
+  r = run("rerun " + bag + " --with " + dir + "/bad.yaml --out " + dir + "/bad");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:3"), std::string::npos) << r.output;
+  r = run("record --compression zip --out " + dir + "/x.bag");
+  EXPECT_EQ(r.status, 2) << r.output;
   std::system(("rm -rf " + dir).c_str());
 }
 

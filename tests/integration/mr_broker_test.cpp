@@ -511,6 +511,29 @@ TEST(MrServe, StreamsTheSimulatorHeadless) {
   EXPECT_EQ(last_status(observer), "offline");
 }
 
+// serve --recording: a recording replayed into the stack streams like the simulator, its source named.
+TEST(MrServe, StreamsARecording) {
+  char tmpl[] = "/tmp/hs_serve_rec_XXXXXX";
+  const std::string dir = ::mkdtemp(tmpl);
+  const std::string bag = dir + "/r.bag";
+  const std::string record = std::string(HS_EXE) + " record --duration 3 --out " + bag + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(record.c_str()), 0);
+  MosquittoBroker broker;
+  TestClient observer(broker, "experimenter", "observer");
+  observer.subscribe(kTopics.root() + "/#");
+  ServeRun serve(broker, std::string(HS_EXE) + " serve --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) +
+                             " --site lab --robot-id floka --duration 6 --http-port 0 --recording " + bag + " 2>&1");
+  const bool streaming = wait_until([&] { return observer.count(kTopics.state()) >= 20; });
+  serve.join();
+  const std::string output = serve.output();
+  ASSERT_TRUE(streaming) << output << broker.log();
+  EXPECT_EQ(serve.status(), 0) << output;
+  EXPECT_NE(output.find("serve: recording " + bag), std::string::npos) << output;
+  const json state = json::parse(observer.messages(kTopics.state()).back().payload);
+  EXPECT_LE(state.at("t").get<double>(), 3.0 + 1e-6) << "a recording of 3 s loops";
+  std::system(("rm -rf " + dir).c_str());
+}
+
 // A participant's headset (config/mqtt/acl: each headset publishes its own pose) at the person the
 // robot tracks becomes the face the robot looks at: the streamed state's face is the headset's.
 TEST(MrServe, AParticipantsHeadsetIsThePersonsFace) {

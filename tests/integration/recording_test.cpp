@@ -2,6 +2,7 @@
 // stack gives the same Scenes tick by tick and the same decisions; a replay with other parameters
 // decides differently; a bag written by another tool (Debian's python3 rosbag, driven by the test)
 // is read correctly; malformed content is reported, never a crash.
+#include "live_session.hpp"
 #include "session.hpp"
 
 #include "hs/common/error.hpp"
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 namespace hs::app {
 namespace {
@@ -129,7 +131,7 @@ TEST(Recording, HoldsEveryTickExactly) {
   TempDir dir;
   const fs::path bag = dir.path / "ticks.bag";
   Params params;
-  Session session(model(), params, short_scenario("task01_random_give.yaml", 4.0), 7, bt_directory());
+  Session session(model(), params, short_scenario("task01_random_give.yaml", 4.0), 5, bt_directory());
   session.start_recording(bag);
   std::vector<SensorBatch> batches;
   while (!session.finished()) batches.push_back(session.tick());
@@ -166,7 +168,7 @@ TEST(Recording, HoldsEveryTickExactly) {
       EXPECT_EQ(y.stamp, x.stamp);
       EXPECT_EQ(y.frame, x.frame);
       EXPECT_EQ(std::memcmp(x.points.data(), y.points.data(), x.points.size() * 12), 0);
-      EXPECT_TRUE(y.camera_pose.isApprox(x.camera_pose, 1e-14));
+      EXPECT_TRUE(y.camera_pose.matrix() == x.camera_pose.matrix()) << (y.camera_pose.matrix() - x.camera_pose.matrix()).norm();
       EXPECT_EQ(y.fx, x.fx);
       EXPECT_EQ(y.cy, x.cy);
     }
@@ -282,6 +284,46 @@ TEST(Recording, AParameterEditDuringTheRunIsReplayedAtItsTick) {
     }
     ++i;
   }
+}
+
+// The studio's transport on a replay: paused, a step is one tick; a seek forward and back lands
+// on the Scene a straight replay has at that time; at the end a looped replay starts again.
+TEST(Recording, TheTransportStepsSeeksAndLoops) {
+  TempDir dir;
+  const fs::path bag = dir.path / "transport.bag";
+  const auto recorded = run_and_record(Params{}, short_scenario("task01_random_give.yaml", 4.0), 5, bag);
+  const auto straight = replay(bag, Params{});
+  for (std::size_t i = 0; i < recorded.size(); ++i) ASSERT_EQ(straight[i], recorded[i]) << i;
+  auto shared = std::make_shared<const Recording>(bag, Params{}.ros.topics, model().variable_names());
+  LiveSession live(model(), Params{}, RecordedSource{shared, {}, {}}, bt_directory());
+  ASSERT_TRUE(live.replaying());
+  EXPECT_NEAR(live.replay_span().second, 4.0, 1e-9);
+  live.set_paused(true);
+  const auto settle = [&](Seconds t) {
+    for (int i = 0; i < 2000 && (live.seeking() || std::abs(live.scene()->time - t) > 1e-9); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return live.scene()->time;
+  };
+  live.seek(2.5);
+  EXPECT_NEAR(settle(2.5), 2.5, 1e-9);
+  EXPECT_EQ(view(*live.scene()), recorded[249]);
+  live.step();
+  EXPECT_NEAR(settle(2.51), 2.51, 1e-9);
+  EXPECT_EQ(view(*live.scene()), recorded[250]);
+  live.seek(1.0);  // backwards: replayed from the start
+  EXPECT_NEAR(settle(1.0), 1.0, 1e-9);
+  EXPECT_EQ(view(*live.scene()), recorded[99]);
+  live.set_loop(true);
+  live.seek(3.99);
+  EXPECT_NEAR(settle(3.99), 3.99, 1e-9);
+  live.set_speed(20.0);
+  live.set_paused(false);
+  bool wrapped = false;
+  for (int i = 0; i < 400 && !wrapped; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    wrapped = live.scene()->time < 1.0;
+  }
+  EXPECT_TRUE(wrapped) << "the looped replay started again";
 }
 
 // A bag from another tool: Debian's python3 rosbag writes joint states (other order, a joint the

@@ -120,10 +120,6 @@ void RecordingWriter::write_tick(const TickRecord& tick) {
   const RosTopics& tp = d.topics;
   const Seconds t = tick.time;
   const SensorBatch& b = tick.batch;
-  // detections keep their own arrival as their bag time, kept inside the tick they arrived in
-  const auto arrival_in_tick = [&](Seconds arrival) {
-    return std::clamp(arrival, b.begin + 1e-9, b.end > b.begin ? b.end : t);
-  };
   for (const auto& s : b.joints) d.write(stats_, tp.joint_states, t, rm::to_msg(s, d.header.joint_names, d.tb));
   for (const auto& w : b.wrenches) {
     const bool right = w.side == Side::kRight;
@@ -134,13 +130,14 @@ void RecordingWriter::write_tick(const TickRecord& tick) {
     rm::msg::TFMessage tf;
     tf.transforms.push_back(rm::camera_transform(*c, d.frames.base, d.tb));
     d.write(stats_, tp.tf, t, tf);
+    d.write(stats_, tp.camera_pose, t, rm::exact_pose_to_msg(c->camera_pose, c->stamp, c->frame, d.tb));
     d.write(stats_, tp.depth_info, t, rm::camera_info(*c, d.tb));
     d.write(stats_, tp.depth_points, t, rm::to_msg(*c, d.tb));
     ++stats_.clouds;
   }
-  for (const auto& s : b.skeletons) d.write(stats_, tp.skeletons, arrival_in_tick(s.arrival), rm::to_msg(s, d.tb));
-  for (const auto& f : b.faces)
-    d.write(stats_, tp.faces, arrival_in_tick(f.arrival), rm::to_msg(std::vector<FaceDetection>{f}, f.stamp, d.frames.base, d.tb));
+  // detections in the order the stack got them; their arrival times ride along in a column
+  for (const auto& s : b.skeletons) d.write(stats_, tp.skeletons, t, rm::to_msg(s, d.tb));
+  if (!b.faces.empty()) d.write(stats_, tp.faces, t, rm::to_msg(b.faces, b.faces.front().stamp, d.frames.base, d.tb));
   if (!b.people.empty()) d.write(stats_, tp.people, t, rm::to_msg(b.people, b.people.front().stamp, d.frames.base, d.tb));
   if (tick.carried) d.write(stats_, tp.carried_object, t, rm::to_msg(*tick.carried, t, d.frames.base, d.tb));
   if (tick.op.start || tick.op.emergency_stop || tick.op.release)
@@ -209,7 +206,7 @@ void RecordingWriter::write_sim_truth(Seconds t, const SceneObject& object,
 namespace {
 
 enum class Kind {
-  kJoints, kWrenchRight, kWrenchLeft, kCloud, kCameraInfo, kTf, kSkeletons, kFaces, kPeople, kCarried,
+  kJoints, kWrenchRight, kWrenchLeft, kCloud, kCameraInfo, kTf, kCameraPose, kSkeletons, kFaces, kPeople, kCarried,
   kOperator, kTrajectory, kHand, kArmStiffness, kEstop,
   kSession, kPhase, kParams, kSimObject, kSimEvents, kOutput
 };
@@ -262,6 +259,7 @@ void Recording::Impl::classify() {
       {t.depth_points, Kind::kCloud, type_name<rm::msg::PointCloud2>()},
       {t.depth_info, Kind::kCameraInfo, type_name<rm::msg::CameraInfo>()},
       {t.tf, Kind::kTf, type_name<rm::msg::TFMessage>()},
+      {t.camera_pose, Kind::kCameraPose, type_name<rm::msg::PointCloud2>()},
       {t.skeletons, Kind::kSkeletons, type_name<rm::msg::PointCloud2>()},
       {t.faces, Kind::kFaces, type_name<rm::msg::PointCloud2>()},
       {t.people, Kind::kPeople, type_name<rm::msg::PointCloud2>()},
@@ -456,110 +454,183 @@ std::optional<SceneObject> Recording::sim_object(Seconds t) const {
   return o;
 }
 
-TickRecord Recording::read(Seconds begin, Seconds end, std::vector<std::string>* problems) const {
-  const Impl& d = *impl_;
-  TickRecord out;
-  out.time = end;
-  out.batch.begin = begin;
-  out.batch.end = end;
-  if (end <= begin) return out;
-  const auto problem = [&](const rosbag::MessageInstance& m, const std::string& what) {
-    if (problems) problems->push_back(m.getTopic() + " at " + std::to_string(d.tb.from_ros(m.getTime())) + " s: " + what + ": skipped");
-  };
-  std::vector<boost::shared_ptr<rm::msg::PointCloud2>> clouds;
-  std::vector<rm::msg::TransformStamped> transforms;
-  std::vector<boost::shared_ptr<rm::msg::CameraInfo>> infos;
-  try {
-    rosbag::View v(d.bag, rosbag::TopicQuery(d.input_topics), d.tb.to_ros(begin) + one_ns(), d.tb.to_ros(end));
-    for (const rosbag::MessageInstance& m : v) {
-      const TopicInfo& info = d.known.at(m.getTopic());
-      const Seconds arrival = d.tb.from_ros(m.getTime());
-      try {
-        switch (info.kind) {
-          case Kind::kJoints: {
-            const auto js = m.instantiate<rm::msg::JointState>();
-            JointStateSample s = rm::from_msg(*js, d.joint_names, d.tb);
-            if (!out.batch.joints.empty() && s.stamp < out.batch.joints.back().stamp) problem(m, "stamp older than the previous joint state (kept)");
-            out.batch.joints.push_back(std::move(s));
-            break;
-          }
-          case Kind::kWrenchRight:
-          case Kind::kWrenchLeft:
-            out.batch.wrenches.push_back(rm::from_msg(*m.instantiate<rm::msg::WrenchStamped>(),
-                                                      info.kind == Kind::kWrenchRight ? Side::kRight : Side::kLeft, d.tb));
-            break;
-          case Kind::kCloud: clouds.push_back(m.instantiate<rm::msg::PointCloud2>()); break;
-          case Kind::kCameraInfo: infos.push_back(m.instantiate<rm::msg::CameraInfo>()); break;
-          case Kind::kTf: {
-            const auto tf = m.instantiate<rm::msg::TFMessage>();  // held: the loop reads into it
-            transforms.insert(transforms.end(), tf->transforms.begin(), tf->transforms.end());
-            break;
-          }
-          case Kind::kSkeletons:
-            out.batch.skeletons.push_back(rm::skeleton_from_msg(*m.instantiate<rm::msg::PointCloud2>(), arrival, d.tb));
-            break;
-          case Kind::kFaces:
-            for (auto& f : rm::faces_from_msg(*m.instantiate<rm::msg::PointCloud2>(), arrival, d.tb))
-              out.batch.faces.push_back(f);
-            break;
-          case Kind::kPeople:
-            for (auto& p : rm::people_from_msg(*m.instantiate<rm::msg::PointCloud2>(), d.tb)) out.batch.people.push_back(p);
-            break;
-          case Kind::kCarried: out.carried = rm::from_msg(m.instantiate<rm::msg::PoseStamped>()->pose); break;
-          case Kind::kOperator: {
-            const OperatorInput op = rm::operator_from_msg(*m.instantiate<rm::msg::Joy>());
-            out.op.start |= op.start;
-            out.op.emergency_stop |= op.emergency_stop;
-            out.op.release |= op.release;
-            break;
-          }
-          case Kind::kTrajectory:
-            out.commands.trajectories.push_back(rm::from_msg(*m.instantiate<rm::msg::JointTrajectory>(), info.controller));
-            break;
-          case Kind::kHand: out.commands.hands.push_back(rm::hand_command_from_msg(*m.instantiate<rm::msg::StringMsg>())); break;
-          case Kind::kArmStiffness: out.commands.arm_stiffness = m.instantiate<rm::msg::Float64>()->data; break;
-          case Kind::kEstop:
-            (m.instantiate<rm::msg::Bool>()->data ? out.commands.emergency_stop : out.commands.release_stop) = true;
-            break;
-          default: break;
+// The messages of one tick, gathered (absorb) and then made into the stack's values (finish): the
+// clouds need the camera pose and intrinsics of their capture, which come on other topics.
+class Recording::TickBuilder {
+ public:
+  TickBuilder(const Impl& d, Seconds begin, Seconds end, std::vector<std::string>* problems)
+      : d_(d), end_(end), problems_(problems) {
+    out_.time = end;
+    out_.batch.begin = begin;
+    out_.batch.end = end;
+  }
+
+  void absorb(const rosbag::MessageInstance& m) {
+    const Impl& d = d_;
+    TickRecord& out = out_;
+    const auto problem = [&](const rosbag::MessageInstance& msg, const std::string& what) {
+      if (problems_)
+        problems_->push_back(msg.getTopic() + " at " + std::to_string(d.tb.from_ros(msg.getTime())) + " s: " + what + ": skipped");
+    };
+    const TopicInfo& info = d.known.at(m.getTopic());
+    const Seconds arrival = d.tb.from_ros(m.getTime());
+    try {
+      switch (info.kind) {
+        case Kind::kJoints: {
+          const auto js = m.instantiate<rm::msg::JointState>();
+          JointStateSample s = rm::from_msg(*js, d.joint_names, d.tb);
+          if (!out.batch.joints.empty() && s.stamp < out.batch.joints.back().stamp) problem(m, "stamp older than the previous joint state (kept)");
+          out.batch.joints.push_back(std::move(s));
+          break;
         }
+        case Kind::kWrenchRight:
+        case Kind::kWrenchLeft:
+          out.batch.wrenches.push_back(rm::from_msg(*m.instantiate<rm::msg::WrenchStamped>(),
+                                                    info.kind == Kind::kWrenchRight ? Side::kRight : Side::kLeft, d.tb));
+          break;
+        case Kind::kCloud: clouds.push_back(m.instantiate<rm::msg::PointCloud2>()); break;
+        case Kind::kCameraPose: {
+          const auto p = m.instantiate<rm::msg::PointCloud2>();
+          exact_poses.emplace_back(p->header, rm::exact_pose_from_msg(*p));
+          break;
+        }
+        case Kind::kCameraInfo: infos.push_back(m.instantiate<rm::msg::CameraInfo>()); break;
+        case Kind::kTf: {
+          const auto tf = m.instantiate<rm::msg::TFMessage>();  // held: the loop reads into it
+          transforms.insert(transforms.end(), tf->transforms.begin(), tf->transforms.end());
+          break;
+        }
+        case Kind::kSkeletons:
+          out.batch.skeletons.push_back(rm::skeleton_from_msg(*m.instantiate<rm::msg::PointCloud2>(), arrival, d.tb));
+          break;
+        case Kind::kFaces:
+          for (auto& f : rm::faces_from_msg(*m.instantiate<rm::msg::PointCloud2>(), arrival, d.tb))
+            out.batch.faces.push_back(f);
+          break;
+        case Kind::kPeople:
+          for (auto& p : rm::people_from_msg(*m.instantiate<rm::msg::PointCloud2>(), d.tb)) out.batch.people.push_back(p);
+          break;
+        case Kind::kCarried: out.carried = rm::from_msg(m.instantiate<rm::msg::PoseStamped>()->pose); break;
+        case Kind::kOperator: {
+          const OperatorInput op = rm::operator_from_msg(*m.instantiate<rm::msg::Joy>());
+          out.op.start |= op.start;
+          out.op.emergency_stop |= op.emergency_stop;
+          out.op.release |= op.release;
+          break;
+        }
+        case Kind::kTrajectory:
+          out.commands.trajectories.push_back(rm::from_msg(*m.instantiate<rm::msg::JointTrajectory>(), info.controller));
+          break;
+        case Kind::kHand: out.commands.hands.push_back(rm::hand_command_from_msg(*m.instantiate<rm::msg::StringMsg>())); break;
+        case Kind::kArmStiffness: out.commands.arm_stiffness = m.instantiate<rm::msg::Float64>()->data; break;
+        case Kind::kEstop:
+          (m.instantiate<rm::msg::Bool>()->data ? out.commands.emergency_stop : out.commands.release_stop) = true;
+          break;
+        default: break;
+      }
+    } catch (const rm::BadMessage& e) {
+      problem(m, e.what());
+    } catch (const ros::Exception& e) {
+      problem(m, std::string("does not deserialise: ") + e.what());
+    }
+  }
+
+  TickRecord finish() {
+    const Impl& d = d_;
+    TickRecord& out = out_;
+    std::vector<std::string>* problems = problems_;
+    const Seconds end = end_;
+    // the two wrists come from two topics: in time order, right before left at the same stamp (as
+    // the sensors deliver them, and as the live robot's batch holds them)
+    std::stable_sort(out.batch.wrenches.begin(), out.batch.wrenches.end(), [](const WrenchSample& a, const WrenchSample& b) {
+      return a.stamp != b.stamp ? a.stamp < b.stamp : a.side < b.side;
+    });
+    // each cloud with its camera pose and intrinsics: those of the same capture time
+    for (const auto& c : clouds) {
+      if (!c) continue;
+      // a studio recording's exact pose of this capture; else the latest /tf transform to the frame
+      const Iso3* exact = nullptr;
+      for (const auto& [h, p] : exact_poses)
+        if (h.frame_id == c->header.frame_id && h.stamp == c->header.stamp) exact = &p;
+      const rm::msg::TransformStamped* pose = nullptr;
+      for (const auto& tf : transforms)
+        if (tf.child_frame_id == c->header.frame_id && (!pose || tf.header.stamp <= c->header.stamp)) pose = &tf;
+      const rm::msg::CameraInfo* intrinsics = nullptr;
+      for (const auto& i : infos)
+        if (i && i->header.frame_id == c->header.frame_id && (!intrinsics || i->header.stamp <= c->header.stamp)) intrinsics = i.get();
+      if (!pose && !exact) {
+        if (problems)
+          problems->push_back(d.topics.depth_points + " at " + std::to_string(end) + " s: no camera pose for frame '" +
+                              rm::str(c->header.frame_id) + "' on " + d.topics.tf + " in the same tick: skipped");
+        continue;
+      }
+      try {
+        const Iso3 camera = exact ? *exact : rm::from_msg(pose->transform);
+        out.batch.clouds.push_back(std::make_shared<const PointCloud>(rm::from_msg(*c, camera, intrinsics, d.tb)));
       } catch (const rm::BadMessage& e) {
-        problem(m, e.what());
-      } catch (const ros::Exception& e) {
-        problem(m, std::string("does not deserialise: ") + e.what());
+        if (problems) problems->push_back(d.topics.depth_points + " at " + std::to_string(end) + " s: " + e.what() + ": skipped");
       }
     }
+    out.commands.stamp = end;
+    return std::move(out_);
+  }
+
+ private:
+  const Impl& d_;
+  Seconds end_;
+  std::vector<std::string>* problems_;
+  TickRecord out_;
+  std::vector<boost::shared_ptr<rm::msg::PointCloud2>> clouds;
+  std::vector<rm::msg::TransformStamped> transforms;
+  std::vector<std::pair<rm::msg::Header, Iso3>> exact_poses;
+  std::vector<boost::shared_ptr<rm::msg::CameraInfo>> infos;
+};
+
+TickRecord Recording::read(Seconds begin, Seconds end, std::vector<std::string>* problems) const {
+  const Impl& d = *impl_;
+  TickBuilder tick(d, begin, end, problems);
+  if (end <= begin) return tick.finish();
+  try {
+    rosbag::View v(d.bag, rosbag::TopicQuery(d.input_topics), d.tb.to_ros(begin) + one_ns(), d.tb.to_ros(end));
+    for (const rosbag::MessageInstance& m : v) tick.absorb(m);
   } catch (...) {
     rethrow_as_bag_error(d.file.string());
   }
-  // the two wrists come from two topics: in time order, right before left at the same stamp (as
-  // the sensors deliver them, and as the live robot's batch holds them)
-  std::stable_sort(out.batch.wrenches.begin(), out.batch.wrenches.end(), [](const WrenchSample& a, const WrenchSample& b) {
-    return a.stamp != b.stamp ? a.stamp < b.stamp : a.side < b.side;
-  });
-  // each cloud with its camera pose and intrinsics: those of the same capture time
-  for (const auto& c : clouds) {
-    if (!c) continue;
-    const rm::msg::TransformStamped* pose = nullptr;
-    for (const auto& tf : transforms)
-      if (tf.child_frame_id == c->header.frame_id && (!pose || tf.header.stamp <= c->header.stamp)) pose = &tf;
-    const rm::msg::CameraInfo* intrinsics = nullptr;
-    for (const auto& i : infos)
-      if (i && i->header.frame_id == c->header.frame_id && (!intrinsics || i->header.stamp <= c->header.stamp)) intrinsics = i.get();
-    if (!pose) {
-      if (problems)
-        problems->push_back(d.topics.depth_points + " at " + std::to_string(end) + " s: no camera pose for frame '" +
-                            rm::str(c->header.frame_id) + "' on " + d.topics.tf + " in the same tick: skipped");
-      continue;
-    }
-    try {
-      out.batch.clouds.push_back(std::make_shared<const PointCloud>(rm::from_msg(*c, rm::from_msg(pose->transform), intrinsics, d.tb)));
-    } catch (const rm::BadMessage& e) {
-      if (problems) problems->push_back(d.topics.depth_points + " at " + std::to_string(end) + " s: " + e.what() + ": skipped");
-    }
+  return tick.finish();
+}
+
+// One View from a time to the end of the bag, read tick by tick: no index query per tick.
+struct Recording::Cursor::State {
+  std::unique_ptr<rosbag::View> view;
+  rosbag::View::iterator it;
+};
+
+Recording::Cursor::Cursor(const Recording& recording, Seconds from) : recording_(&recording), now_(from), state_(std::make_unique<State>()) {
+  const Impl& d = *recording.impl_;
+  try {
+    state_->view = std::make_unique<rosbag::View>(d.bag, rosbag::TopicQuery(d.input_topics), d.tb.to_ros(from) + one_ns(),
+                                                  ros::TIME_MAX);
+    state_->it = state_->view->begin();
+  } catch (...) {
+    rethrow_as_bag_error(d.file.string());
   }
-  out.commands.stamp = end;
-  return out;
+}
+
+Recording::Cursor::~Cursor() = default;
+Recording::Cursor::Cursor(Cursor&&) noexcept = default;
+Recording::Cursor& Recording::Cursor::operator=(Cursor&&) noexcept = default;
+
+TickRecord Recording::Cursor::next(Seconds end, std::vector<std::string>* problems) {
+  const Impl& d = *recording_->impl_;
+  TickBuilder tick(d, now_, end, problems);
+  try {
+    const ros::Time until = d.tb.to_ros(end);
+    for (; state_->it != state_->view->end() && state_->it->getTime() <= until; ++state_->it) tick.absorb(*state_->it);
+  } catch (...) {
+    rethrow_as_bag_error(d.file.string());
+  }
+  now_ = std::max(now_, end);
+  return tick.finish();
 }
 
 // ================================================================================================
@@ -567,12 +638,12 @@ TickRecord Recording::read(Seconds begin, Seconds end, std::vector<std::string>*
 // ================================================================================================
 
 ReplaySource::ReplaySource(std::shared_ptr<const Recording> recording, Seconds from)
-    : recording_(std::move(recording)), now_(from) {}
+    : recording_(std::move(recording)), cursor_(*recording_, from), now_(from) {}
 
 SensorBatch ReplaySource::advance(Seconds until) {
   // on the nanosecond grid, as the recorded session's clock was: the same tick times, bit for bit
   const Seconds end = seconds_from_ns(ns_from_seconds(until));
-  last_ = recording_->read(now_, end, &problems_);
+  last_ = cursor_.next(end, &problems_);
   now_ = end;
   return last_.batch;
 }

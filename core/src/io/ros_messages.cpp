@@ -110,6 +110,10 @@ class TableReader {
   std::vector<const msg::PointField*> fields_;
 };
 
+bool has_field(const msg::PointCloud2& m, std::string_view name) {
+  return std::any_of(m.fields.begin(), m.fields.end(), [&](const msg::PointField& f) { return std::string_view(f.name) == name; });
+}
+
 constexpr auto F32 = msg::PointField::FLOAT32;
 constexpr auto F64 = msg::PointField::FLOAT64;
 
@@ -291,15 +295,36 @@ PointCloud from_msg(const msg::PointCloud2& m, const Iso3& camera_pose, const ms
   return c;
 }
 
+msg::PointCloud2 exact_pose_to_msg(const Iso3& pose, Seconds stamp, const std::string& child_frame, const TimeBase& tb) {
+  TableWriter t({{"r00", F64}, {"r01", F64}, {"r02", F64}, {"tx", F64}, {"r10", F64}, {"r11", F64}, {"r12", F64},
+                 {"ty", F64}, {"r20", F64}, {"r21", F64}, {"r22", F64}, {"tz", F64}},
+                1, header(stamp, child_frame, tb));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) t.set(0, static_cast<std::size_t>(4 * r + c), pose.matrix()(r, c));
+  return t.take();
+}
+
+Iso3 exact_pose_from_msg(const msg::PointCloud2& m) {
+  const TableReader t(m, {"r00", "r01", "r02", "tx", "r10", "r11", "r12", "ty", "r20", "r21", "r22", "tz"});
+  if (t.rows() != 1) throw BadMessage("a pose table has one row, this one " + std::to_string(t.rows()));
+  Iso3 pose = Iso3::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) pose.matrix()(r, c) = t.get(0, static_cast<std::size_t>(4 * r + c));
+  if (!pose.matrix().allFinite()) throw BadMessage("the pose is not finite");
+  if (!(pose.linear().transpose() * pose.linear()).isApprox(Mat3::Identity(), 1e-6)) throw BadMessage("the rotation is not orthonormal");
+  return pose;
+}
+
 // -- tables ----------------------------------------------------------------------------------------------------
 
 msg::PointCloud2 to_msg(const SkeletonDetection& s, const TimeBase& tb) {
-  TableWriter t({{"x", F64}, {"y", F64}, {"z", F64}, {"u", F32}, {"v", F32}, {"confidence", F32}, {"person", F32}},
+  TableWriter t({{"x", F64}, {"y", F64}, {"z", F64}, {"u", F32}, {"v", F32}, {"confidence", F32}, {"person", F32},
+                 {"arrival", F64}},
                 kNumKeypoints, header(s.stamp, s.frame, tb));
   for (std::size_t k = 0; k < kNumKeypoints; ++k) {
     const auto& p = s.points[k];
     const double row[] = {p.position.x(), p.position.y(), p.position.z(), p.pixel.x(), p.pixel.y(), p.confidence,
-                          static_cast<double>(s.person_id)};
+                          static_cast<double>(s.person_id), s.arrival};
     for (std::size_t c = 0; c < std::size(row); ++c) t.set(k, c, row[c]);
   }
   return t.take();
@@ -311,7 +336,7 @@ SkeletonDetection skeleton_from_msg(const msg::PointCloud2& m, Seconds arrival, 
     throw BadMessage("a skeleton has " + std::to_string(kNumKeypoints) + " keypoints, this one " + std::to_string(t.rows()));
   SkeletonDetection s;
   s.stamp = tb.from_ros(m.header.stamp);
-  s.arrival = arrival;
+  s.arrival = has_field(m, "arrival") ? TableReader(m, {"arrival"}).get(0, 0) : arrival;
   s.frame = str(m.header.frame_id);
   s.person_id = static_cast<int>(t.get(0, 6));
   for (std::size_t k = 0; k < kNumKeypoints; ++k) {
@@ -326,14 +351,14 @@ SkeletonDetection skeleton_from_msg(const msg::PointCloud2& m, Seconds arrival, 
 msg::PointCloud2 to_msg(const std::vector<FaceDetection>& faces, Seconds stamp, const std::string& base_frame,
                                 const TimeBase& tb) {
   TableWriter t({{"x", F64}, {"y", F64}, {"z", F64}, {"gaze_x", F64}, {"gaze_y", F64}, {"gaze_z", F64},
-                 {"confidence", F32}, {"person", F32}, {"stamp_offset", F64}},
+                 {"confidence", F32}, {"person", F32}, {"stamp_offset", F64}, {"arrival", F64}},
                 faces.size(), header(stamp, base_frame, tb));
   for (std::size_t r = 0; r < faces.size(); ++r) {
     const FaceDetection& f = faces[r];
     // each face's own capture time relative to the message's: one message can hold faces seen at different times
     const double row[] = {f.position.x(), f.position.y(), f.position.z(), f.gaze.x(), f.gaze.y(), f.gaze.z(),
                           f.confidence, static_cast<double>(f.person_id),
-                          seconds_from_ns(ns_from_seconds(f.stamp) - ns_from_seconds(stamp))};
+                          seconds_from_ns(ns_from_seconds(f.stamp) - ns_from_seconds(stamp)), f.arrival};
     for (std::size_t c = 0; c < std::size(row); ++c) t.set(r, c, row[c]);
   }
   return t.take();
@@ -343,14 +368,14 @@ std::vector<FaceDetection> faces_from_msg(const msg::PointCloud2& m, Seconds arr
   const TableReader t(m, {"x", "y", "z", "gaze_x", "gaze_y", "gaze_z", "confidence", "person"});
   const std::int64_t stamp_ns = (m.header.stamp - tb.origin).toNSec();
   std::vector<FaceDetection> out(t.rows());
-  bool with_offset = false;
-  for (const auto& f : m.fields) with_offset |= std::string_view(f.name) == "stamp_offset";
-  std::optional<TableReader> offsets;
+  const bool with_offset = has_field(m, "stamp_offset");
+  std::optional<TableReader> offsets, arrivals;
   if (with_offset) offsets.emplace(m, std::initializer_list<const char*>{"stamp_offset"});
+  if (has_field(m, "arrival")) arrivals.emplace(m, std::initializer_list<const char*>{"arrival"});
   for (std::size_t r = 0; r < out.size(); ++r) {
     FaceDetection& f = out[r];
     f.stamp = seconds_from_ns(stamp_ns + (offsets ? ns_from_seconds(offsets->get(r, 0)) : 0));
-    f.arrival = arrival;
+    f.arrival = arrivals ? arrivals->get(r, 0) : arrival;
     f.position = {t.get(r, 0), t.get(r, 1), t.get(r, 2)};
     f.gaze = {t.get(r, 3), t.get(r, 4), t.get(r, 5)};
     f.confidence = static_cast<float>(t.get(r, 6));
@@ -374,8 +399,7 @@ msg::PointCloud2 to_msg(const std::vector<PersonTrack>& people, Seconds stamp, c
 
 std::vector<PersonTrack> people_from_msg(const msg::PointCloud2& m, const TimeBase& tb) {
   const TableReader t(m, {"x", "y", "vx", "vy", "id"});
-  bool with_offset = false;
-  for (const auto& f : m.fields) with_offset |= std::string_view(f.name) == "stamp_offset";
+  const bool with_offset = has_field(m, "stamp_offset");
   std::optional<TableReader> offsets;
   if (with_offset) offsets.emplace(m, std::initializer_list<const char*>{"stamp_offset"});
   const std::int64_t stamp_ns = (m.header.stamp - tb.origin).toNSec();

@@ -114,7 +114,15 @@ msg::TransformStamped camera_transform(const PointCloud& c, const std::string& b
 PointCloud from_msg(const msg::PointCloud2& m, const Iso3& camera_pose, const msg::CameraInfo* info,
                     const TimeBase& tb);
 
+/// The camera pose bit for bit (a quaternion on /tf is not: matrix -> quaternion -> matrix moves the
+/// last bits, and the tracker's neighbourhoods notice): a one-row table of the 3x4 matrix, F64,
+/// columns r00 r01 r02 tx r10 … tz; frame_id the camera frame, stamp the capture time.
+msg::PointCloud2 exact_pose_to_msg(const Iso3& pose, Seconds stamp, const std::string& child_frame, const TimeBase& tb);
+Iso3 exact_pose_from_msg(const msg::PointCloud2& m);
+
 // -- tables: keypoints, faces, person tracks -------------------------------------------------------
+// Detections carry their arrival (session time, F64 column "arrival") as written by the studio;
+// a table without it arrives at `arrival` (the bag time).
 msg::PointCloud2 to_msg(const SkeletonDetection& s, const TimeBase& tb);
 SkeletonDetection skeleton_from_msg(const msg::PointCloud2& m, Seconds arrival, const TimeBase& tb);
 msg::PointCloud2 to_msg(const std::vector<FaceDetection>& faces, Seconds stamp, const std::string& base_frame,

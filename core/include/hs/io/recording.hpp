@@ -146,8 +146,27 @@ class Recording {
   /// The simulator's object at or before `t`, if recorded.
   std::optional<SceneObject> sim_object(Seconds t) const;
 
+  /// Reads on from a time, tick by tick, through one pass over the bag (what a replay does; `read`
+  /// queries the index each time). The recording must outlive it.
+  class Cursor {
+   public:
+    Cursor(const Recording& recording, Seconds from);
+    ~Cursor();
+    Cursor(Cursor&&) noexcept;
+    Cursor& operator=(Cursor&&) noexcept;
+    /// Everything in (the last end, end].
+    TickRecord next(Seconds end, std::vector<std::string>* problems = nullptr);
+
+   private:
+    struct State;
+    const Recording* recording_;
+    Seconds now_;
+    std::unique_ptr<State> state_;
+  };
+
  private:
   struct Impl;
+  class TickBuilder;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -175,6 +194,7 @@ class ReplaySource final : public Source {
 
  private:
   std::shared_ptr<const Recording> recording_;
+  Recording::Cursor cursor_;
   Seconds now_ = 0;
   TickRecord last_;
   std::vector<std::string> problems_;

@@ -17,6 +17,7 @@ struct RosTopics {
   std::string depth_points = "/xtion/depth_registered/points";           // sensor_msgs/PointCloud2
   std::string depth_info = "/xtion/depth_registered/camera_info";        // sensor_msgs/CameraInfo
   std::string tf = "/tf";                                                // tf2_msgs/TFMessage
+  std::string camera_pose = "/hand_over/camera_pose";                    // sensor_msgs/PointCloud2 (table)
   std::string skeletons = "/openpose/keypoints";                         // sensor_msgs/PointCloud2 (table)
   std::string faces = "/openface2/faces";                                // sensor_msgs/PointCloud2 (table)
   std::string people = "/people_tracker/positions";                      // sensor_msgs/PointCloud2 (table)
@@ -48,6 +49,7 @@ struct RosTopics {
     v(s.depth_points, {.name = "depth_points", .doc = "organised depth cloud of the hand camera (sensor_msgs/PointCloud2)"});
     v(s.depth_info, {.name = "depth_info", .doc = "intrinsics of the hand camera (sensor_msgs/CameraInfo)"});
     v(s.tf, {.name = "tf", .doc = "transforms; the hand camera's pose in the base frame at capture (tf2_msgs/TFMessage)"});
+    v(s.camera_pose, {.name = "camera_pose", .doc = "recordings: the hand camera's pose at capture bit for bit, a 3x4 matrix table (sensor_msgs/PointCloud2)"});
     v(s.skeletons, {.name = "skeletons", .doc = "body keypoints, one table cloud per person (sensor_msgs/PointCloud2)"});
     v(s.faces, {.name = "faces", .doc = "faces with gaze directions as a table cloud (sensor_msgs/PointCloud2)"});
     v(s.people, {.name = "people", .doc = "laser person tracks as a table cloud (sensor_msgs/PointCloud2)"});
