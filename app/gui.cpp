@@ -433,11 +433,12 @@ int gui(const Context& ctx, const GuiArgs& args) {
         ImGui::SameLine();
         bool loop = live.loop();
         if (ImGui::Checkbox("loop", &loop)) live.set_loop(loop);
-        if (!ImGui::IsItemActive() && !live.seeking()) seek_to = static_cast<float>(scene->time);
         ImGui::SliderFloat("time", &seek_to, static_cast<float>(begin), static_cast<float>(end), "%.2f s");
         if (ImGui::IsItemDeactivatedAfterEdit()) {
-          live.seek(seek_to);
+          live.seek(seek_to);  // on release: a seek replays the stack up to there
           history.clear();
+        } else if (!ImGui::IsItemActive() && !live.seeking()) {
+          seek_to = static_cast<float>(scene->time);  // the slider follows the replay while not dragged
         }
         if (live.seeking()) ImGui::TextColored(ImVec4(0.95f, 0.8f, 0.3f, 1), "seeking (the stack replays up to %.2f s)", seek_to);
       } else if (args.robot) {
@@ -460,7 +461,7 @@ int gui(const Context& ctx, const GuiArgs& args) {
         ImGui::SameLine();
         if (ImGui::Button(live.paused() ? "Resume" : "Stop")) live.set_paused(!live.paused());
       }
-      ImGui::SameLine();
+      if (!live.replaying()) ImGui::SameLine();
       // the operator's remote, through the behaviour: the trigger starts a handover, reaches now,
       // triggers the transfer or retries a stuck retreat; the e-stop holds every joint and keeps
       // the grasp until it is released

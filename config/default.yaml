@@ -374,6 +374,7 @@ ros:
     depth_points: "/xtion/depth_registered/points"  # organised depth cloud of the hand camera (sensor_msgs/PointCloud2)
     depth_info: "/xtion/depth_registered/camera_info"  # intrinsics of the hand camera (sensor_msgs/CameraInfo)
     tf: "/tf"  # transforms; the hand camera's pose in the base frame at capture (tf2_msgs/TFMessage)
+    camera_pose: "/hand_over/camera_pose"  # recordings: the hand camera's pose at capture bit for bit, a 3x4 matrix table (sensor_msgs/PointCloud2)
     skeletons: "/openpose/keypoints"  # body keypoints, one table cloud per person (sensor_msgs/PointCloud2)
     faces: "/openface2/faces"  # faces with gaze directions as a table cloud (sensor_msgs/PointCloud2)
     people: "/people_tracker/positions"  # laser person tracks as a table cloud (sensor_msgs/PointCloud2)

@@ -102,6 +102,15 @@ if(XVFB_RUN)
                    --width 1280 --height 720 --no-vsync --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_smoke.png
                    --set sim.camera.noise_k=0.004)
   set_tests_properties(GuiSmoke.UnderXvfb PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "parameter revision 1")
+  # the studio replaying a recording made by `record` (the fixture): the transport panel, frames drawn
+  add_test(NAME GuiSmoke.RecordForReplay
+           COMMAND $<TARGET_FILE:handover-studio> record --duration 3 --out ${CMAKE_CURRENT_BINARY_DIR}/gui_replay.bag)
+  set_tests_properties(GuiSmoke.RecordForReplay PROPERTIES FIXTURES_SETUP gui_replay_bag TIMEOUT 120)
+  add_test(NAME GuiSmoke.ReplayUnderXvfb
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:handover-studio> gui --frames 40
+                   --width 1280 --height 720 --no-vsync --recording ${CMAKE_CURRENT_BINARY_DIR}/gui_replay.bag
+                   --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_replay.png)
+  set_tests_properties(GuiSmoke.ReplayUnderXvfb PROPERTIES FIXTURES_REQUIRED gui_replay_bag TIMEOUT 300)
 endif()
 
 # The executable as a user runs it: exit codes and messages.

@@ -419,6 +419,33 @@ TEST(Recording, ReadsABagWrittenByPythonRosbag) {
   EXPECT_EQ(session.scene().phase, "idle");
 }
 
+// evaluate --record writes a bag per trial from several workers: rosbag's plugin loader is not
+// thread-safe, the recorder and the reader must be.
+TEST(Recording, BagsAreWrittenAndReadFromSeveralThreads) {
+  TempDir dir;
+  const Params params;
+  RecordingHeader header;
+  header.joint_names = model().variable_names();
+  const auto work = [&](int worker) {
+    for (int i = 0; i < 25; ++i) {
+      const fs::path file = dir.path / ("w" + std::to_string(worker) + "_" + std::to_string(i) + ".bag");
+      {
+        RecordingWriter w(file, params.ros.topics, params.model.frames, header);
+        TickRecord t;
+        t.time = 0.01;
+        t.batch.end = 0.01;
+        t.batch.joints.push_back({0.01, VecX::Zero(model().num_variables()), VecX(), VecX()});
+        w.write_tick(t);
+      }
+      const Recording r(file, params.ros.topics, model().variable_names());
+      EXPECT_EQ(r.read(0.0, 0.01).batch.joints.size(), 1u);
+    }
+  };
+  std::thread a(work, 0), b(work, 1);
+  a.join();
+  b.join();
+}
+
 TEST(Recording, BadFilesFailWithTheFileAndTheProblem) {
   TempDir dir;
   const RosTopics topics;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
 
 namespace hs {
@@ -21,7 +22,34 @@ constexpr char kMagic[] = "#ROSBAG V";
 
 }  // namespace
 
-void open_bag_for_reading(rosbag::Bag& bag, const std::filesystem::path& path) {
+namespace {
+std::mutex& bag_plugin_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+SafeBag::SafeBag() {
+  const std::lock_guard lock(bag_plugin_mutex());
+  bag_.emplace();
+}
+
+SafeBag::~SafeBag() {
+  const std::lock_guard lock(bag_plugin_mutex());
+  bag_.reset();  // closes
+}
+
+void SafeBag::open(const std::string& file, std::uint32_t mode) {
+  const std::lock_guard lock(bag_plugin_mutex());
+  bag_->open(file, mode);
+}
+
+void SafeBag::close() {
+  const std::lock_guard lock(bag_plugin_mutex());
+  bag_->close();
+}
+
+void open_bag_for_reading(SafeBag& bag, const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError({name}, "no such bag file");
@@ -57,13 +85,13 @@ BagSummary summarize_bag(const std::filesystem::path& path) {
   const std::string name = path.string();
   BagSummary out;
   out.path = path;
-  rosbag::Bag bag;
+  SafeBag bag;
   open_bag_for_reading(bag, path);
   std::error_code ec;
   out.bytes = std::filesystem::file_size(path, ec);
   try {
-    out.version = bag.getMajorVersion() * 100 + bag.getMinorVersion();
-    rosbag::View view(bag);
+    out.version = bag->getMajorVersion() * 100 + bag->getMinorVersion();
+    rosbag::View view(*bag);
     struct Acc {
       std::set<std::string> types;
       std::size_t messages = 0;
@@ -98,6 +126,7 @@ BagSummary summarize_bag(const std::filesystem::path& path) {
   } catch (...) {
     rethrow_as_bag_error(name);
   }
+  bag.close();
   return out;
 }
 

@@ -46,7 +46,7 @@ std::vector<RecordedDecision> DecisionLog::add(const Scene& s) {
 // ================================================================================================
 
 struct RecordingWriter::Impl {
-  rosbag::Bag bag;
+  SafeBag bag;
   RosTopics topics;
   FrameNames frames;
   RecordingHeader header;
@@ -58,7 +58,7 @@ struct RecordingWriter::Impl {
 
   template <class M>
   void write(RecordingStats& stats, const std::string& topic, Seconds t, const M& msg) {
-    bag.write(topic, tb.to_ros(std::max(t, 0.0)), msg);
+    bag->write(topic, tb.to_ros(std::max(t, 0.0)), msg);
     ++stats.messages;
   }
 };
@@ -81,7 +81,7 @@ RecordingWriter::RecordingWriter(const std::filesystem::path& file, const RosTop
   } catch (const std::exception& e) {
     throw InputError({file.string()}, std::string("cannot write the recording: ") + e.what());
   }
-  d.bag.setCompression(compression == BagCompression::kLz4   ? rosbag::compression::LZ4
+  d.bag->setCompression(compression == BagCompression::kLz4   ? rosbag::compression::LZ4
                        : compression == BagCompression::kBz2 ? rosbag::compression::BZ2
                                                              : rosbag::compression::Uncompressed);
   d.open = true;
@@ -227,7 +227,7 @@ struct Recording::Impl {
   std::filesystem::path file;
   RosTopics topics;
   std::vector<std::string> joint_names;
-  mutable rosbag::Bag bag;
+  mutable SafeBag bag;
   RecordingHeader header;
   bool studio = false;
   rm::TimeBase tb;
@@ -285,7 +285,7 @@ void Recording::Impl::classify() {
   const std::string prefix = slot == std::string::npos ? pattern : pattern.substr(0, slot);
   const std::string suffix = slot == std::string::npos ? "" : pattern.substr(slot + 12);
 
-  rosbag::View all(bag);
+  rosbag::View all(*bag);
   std::set<std::string> seen, unused;
   for (const rosbag::ConnectionInfo* c : all.getConnections()) {
     if (!seen.insert(c->topic + "\n" + c->datatype).second) continue;
@@ -327,11 +327,11 @@ void Recording::Impl::classify() {
 }
 
 void Recording::Impl::read_meta() {
-  rosbag::View all(bag);
+  rosbag::View all(*bag);
   const ros::Time begin = all.getBeginTime(), last = all.getEndTime();
   // the session header first: it fixes the time origin
   if (known.count(topics.session)) {
-    rosbag::View v(bag, rosbag::TopicQuery(topics.session));
+    rosbag::View v(*bag, rosbag::TopicQuery(topics.session));
     for (const rosbag::MessageInstance& m : v) {
       const auto msg = m.instantiate<rm::msg::StringMsg>();
       const auto j = msg ? json::parse(rm::str(msg->data), nullptr, false) : json();
@@ -354,7 +354,7 @@ void Recording::Impl::read_meta() {
     // a bag from another tool: time zero at the whole second before its first message
     header.source = "bag";
     header.origin_ns = static_cast<std::int64_t>(begin.sec) * 1'000'000'000LL;
-    rosbag::View v(bag, rosbag::TopicQuery(topics.joint_states));
+    rosbag::View v(*bag, rosbag::TopicQuery(topics.joint_states));
     for (const rosbag::MessageInstance& m : v) {
       if (const auto js = m.instantiate<rm::msg::JointState>())
         for (const auto& n : js->name) header.joint_names.push_back(rm::str(n));
@@ -376,7 +376,7 @@ void Recording::Impl::read_meta() {
     if (info.kind == Kind::kPhase || info.kind == Kind::kParams || info.kind == Kind::kSimEvents || info.kind == Kind::kSimObject)
       meta.push_back(topic);
   if (meta.empty()) return;
-  rosbag::View v(bag, rosbag::TopicQuery(meta));
+  rosbag::View v(*bag, rosbag::TopicQuery(meta));
   for (const rosbag::MessageInstance& m : v) {
     const Kind kind = known.at(m.getTopic()).kind;
     const Seconds t = tb.from_ros(m.getTime());
@@ -591,7 +591,7 @@ TickRecord Recording::read(Seconds begin, Seconds end, std::vector<std::string>*
   TickBuilder tick(d, begin, end, problems);
   if (end <= begin) return tick.finish();
   try {
-    rosbag::View v(d.bag, rosbag::TopicQuery(d.input_topics), d.tb.to_ros(begin) + one_ns(), d.tb.to_ros(end));
+    rosbag::View v(*d.bag, rosbag::TopicQuery(d.input_topics), d.tb.to_ros(begin) + one_ns(), d.tb.to_ros(end));
     for (const rosbag::MessageInstance& m : v) tick.absorb(m);
   } catch (...) {
     rethrow_as_bag_error(d.file.string());
@@ -608,7 +608,7 @@ struct Recording::Cursor::State {
 Recording::Cursor::Cursor(const Recording& recording, Seconds from) : recording_(&recording), now_(from), state_(std::make_unique<State>()) {
   const Impl& d = *recording.impl_;
   try {
-    state_->view = std::make_unique<rosbag::View>(d.bag, rosbag::TopicQuery(d.input_topics), d.tb.to_ros(from) + one_ns(),
+    state_->view = std::make_unique<rosbag::View>(*d.bag, rosbag::TopicQuery(d.input_topics), d.tb.to_ros(from) + one_ns(),
                                                   ros::TIME_MAX);
     state_->it = state_->view->begin();
   } catch (...) {
