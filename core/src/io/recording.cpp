@@ -56,9 +56,30 @@ struct RecordingWriter::Impl {
   std::optional<Vec3> last_static, last_dynamic, last_integrated, last_hand, last_gaze;
   std::string last_holder;
 
+  std::int64_t tick_ns = -1;
+  std::int64_t sequence = 0;
+
+  // The messages of one tick get bag times a nanosecond apart, in the order they are written,
+  // ending at most kTickSpread before the tick: inside (previous tick, tick], so a replay gathers
+  // them into the same tick, and in write order, so it reads them — and rosbag decompresses the
+  // chunks — in sequence (with equal times rosbag interleaves topics, and a tick whose messages
+  // straddle two chunks then decompressed both again and again: half the read time).
+  static constexpr std::int64_t kTickSpread = 100'000;  // [ns], far more messages than a tick has
+  ros::Time bag_time(Seconds t) {
+    const std::int64_t ns = ns_from_seconds(std::max(t, 0.0));
+    if (ns != tick_ns) {
+      tick_ns = ns;
+      sequence = 0;
+    }
+    const std::int64_t at = std::max<std::int64_t>(ns - kTickSpread + std::min(sequence++, kTickSpread), 0);
+    ros::Duration d;
+    d.fromNSec(at);
+    return tb.origin + d;
+  }
+
   template <class M>
   void write(RecordingStats& stats, const std::string& topic, Seconds t, const M& msg) {
-    bag->write(topic, tb.to_ros(std::max(t, 0.0)), msg);
+    bag->write(topic, bag_time(t), msg);
     ++stats.messages;
   }
 };
@@ -364,6 +385,11 @@ void Recording::Impl::read_meta() {
   tb.origin.fromNSec(static_cast<std::uint64_t>(header.origin_ns));
   start = tb.from_ros(begin);
   end = tb.from_ros(last);
+  if (studio && header.tick_period > 0) {
+    // the writer stamps a tick's messages just before the tick: the recording ends at its last tick
+    const std::int64_t tick = ns_from_seconds(header.tick_period);
+    end = seconds_from_ns((ns_from_seconds(end) + tick - 1) / tick * tick);
+  }
   std::vector<std::string> missing;
   for (const auto& n : joint_names)
     if (std::find(header.joint_names.begin(), header.joint_names.end(), n) == header.joint_names.end()) missing.push_back(n);
