@@ -345,6 +345,7 @@ void write_foreign_bag(const fs::path& bag, const std::vector<std::string>& join
                            "        js = JointState(); js.header.stamp = t; js.name = names\n"
                            "        js.position = [0.001 * k for k in range(len(names))]\n"
                            "        if i == 50: js.position = js.position[:-3]\n"  // broken: fewer positions than names
+                           "        if i == 70: js.header.stamp = t - rospy.Duration(0.2)\n"  // out of order: late
                            "        bag.write('/joint_states', js, t)\n"
                            "        w = WrenchStamped(); w.header.stamp = t; w.wrench.force.z = -2.0 - i\n"
                            "        bag.write('/meka_ros_pub/m3loadx6_ma29_lo/wrench', w, t)\n"
@@ -407,7 +408,7 @@ TEST(Recording, ReadsABagWrittenByPythonRosbag) {
   EXPECT_NE(problems[0].find("/joint_states at 0.51"), std::string::npos) << problems[0];
   EXPECT_NE(problems[0].find("position has"), std::string::npos) << problems[0];
 
-  // and the whole bag replays through the stack without a crash
+  // and the whole bag replays through the stack without a crash; the late joint state is said
   auto shared = std::make_shared<const Recording>(bag, Params{}.ros.topics, names);
   Session session(model(), Params{}, RecordedSource{shared, {}, {}}, bt_directory());
   int ticks = 0;
@@ -416,6 +417,10 @@ TEST(Recording, ReadsABagWrittenByPythonRosbag) {
     ++ticks;
   }
   EXPECT_EQ(ticks, 100);
+  std::string replay_problems;
+  for (const auto& p : session.replay()->problems()) replay_problems += p + "\n";
+  EXPECT_NE(replay_problems.find("/joint_states at 0.71"), std::string::npos) << replay_problems;
+  EXPECT_NE(replay_problems.find("older than the previous joint state"), std::string::npos) << replay_problems;
   EXPECT_EQ(session.scene().phase, "idle");
 }
 

@@ -484,8 +484,11 @@ std::optional<SceneObject> Recording::sim_object(Seconds t) const {
 // clouds need the camera pose and intrinsics of their capture, which come on other topics.
 class Recording::TickBuilder {
  public:
-  TickBuilder(const Impl& d, Seconds begin, Seconds end, std::vector<std::string>* problems)
-      : d_(d), end_(end), problems_(problems) {
+  /// `last_joint_stamp`: the stamp of the joint state read before this tick (updated), to spot
+  /// messages out of order across ticks; null: within the tick only.
+  TickBuilder(const Impl& d, Seconds begin, Seconds end, std::vector<std::string>* problems,
+              std::optional<Seconds>* last_joint_stamp = nullptr)
+      : d_(d), end_(end), problems_(problems), last_joint_(last_joint_stamp ? last_joint_stamp : &own_last_joint_) {
     out_.time = end;
     out_.batch.begin = begin;
     out_.batch.end = end;
@@ -505,7 +508,10 @@ class Recording::TickBuilder {
         case Kind::kJoints: {
           const auto js = m.instantiate<rm::msg::JointState>();
           JointStateSample s = rm::from_msg(*js, d.joint_names, d.tb);
-          if (!out.batch.joints.empty() && s.stamp < out.batch.joints.back().stamp) problem(m, "stamp older than the previous joint state (kept)");
+          // out of order (a recorder that wrote what it got late): kept, in the order received, and said
+          if (*last_joint_ && s.stamp < **last_joint_)
+            problem(m, "stamp " + std::to_string(**last_joint_ - s.stamp) + " s older than the previous joint state's (kept, in order received)");
+          *last_joint_ = s.stamp;
           out.batch.joints.push_back(std::move(s));
           break;
         }
@@ -605,6 +611,8 @@ class Recording::TickBuilder {
   const Impl& d_;
   Seconds end_;
   std::vector<std::string>* problems_;
+  std::optional<Seconds> own_last_joint_;
+  std::optional<Seconds>* last_joint_;
   TickRecord out_;
   std::vector<boost::shared_ptr<rm::msg::PointCloud2>> clouds;
   std::vector<rm::msg::TransformStamped> transforms;
@@ -629,6 +637,7 @@ TickRecord Recording::read(Seconds begin, Seconds end, std::vector<std::string>*
 struct Recording::Cursor::State {
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
+  std::optional<Seconds> last_joint_stamp;
 };
 
 Recording::Cursor::Cursor(const Recording& recording, Seconds from) : recording_(&recording), now_(from), state_(std::make_unique<State>()) {
@@ -648,7 +657,7 @@ Recording::Cursor& Recording::Cursor::operator=(Cursor&&) noexcept = default;
 
 TickRecord Recording::Cursor::next(Seconds end, std::vector<std::string>* problems) {
   const Impl& d = *recording_->impl_;
-  TickBuilder tick(d, now_, end, problems);
+  TickBuilder tick(d, now_, end, problems, &state_->last_joint_stamp);
   try {
     const ros::Time until = d.tb.to_ros(end);
     for (; state_->it != state_->view->end() && state_->it->getTime() <= until; ++state_->it) tick.absorb(*state_->it);
