@@ -20,15 +20,22 @@ Params with_scenario(Params params, const Scenario& scenario) {
 
 }  // namespace
 
+namespace {
+// One recorded revision's parameters with the overrides laid over them.
+Params revision_params(const Recording& recording, const ParamRevision& r, const ParamRegistry& reg,
+                       const std::string& overrides, const std::string& overrides_name) {
+  Params p;
+  apply_params_yaml(r.yaml, recording.file().string() + " (parameters of revision " + std::to_string(r.revision) + ")", reg, p);
+  if (!overrides.empty()) apply_params_yaml(overrides, overrides_name, reg, p);
+  return p;
+}
+}  // namespace
+
 Params recorded_params(const Recording& recording, const ParamRegistry& reg, const Params& fallback,
                        const std::string& overrides, const std::string& overrides_name) {
+  if (!recording.params().empty())
+    return revision_params(recording, recording.params().front(), reg, overrides, overrides_name);
   Params p = fallback;
-  if (!recording.params().empty()) {
-    p = Params{};
-    apply_params_yaml(recording.params().front().yaml, recording.file().string() + " (parameters of revision " +
-                                                           std::to_string(recording.params().front().revision) + ")",
-                      reg, p);
-  }
   if (!overrides.empty()) apply_params_yaml(overrides, overrides_name, reg, p);
   return p;
 }
@@ -70,10 +77,7 @@ void Session::apply_recorded_revisions() {
   // a revision recorded at t took effect before the tick that began at t
   while (next_recorded_revision_ < revisions.size() && revisions[next_recorded_revision_].t <= now() + 1e-9) {
     const ParamRevision& r = revisions[next_recorded_revision_++];
-    Params p;
-    apply_params_yaml(r.yaml, rec->recording->file().string() + " (parameters of revision " + std::to_string(r.revision) + ")",
-                      registry(), p);
-    if (!rec->overrides.empty()) apply_params_yaml(rec->overrides, rec->overrides_name, registry(), p);
+    const Params p = revision_params(*rec->recording, r, registry(), rec->overrides, rec->overrides_name);
     params_ = p;
     revision_ = r.revision;
     stack_->set_params(p);

@@ -109,8 +109,15 @@ if(XVFB_RUN)
   add_test(NAME GuiSmoke.ReplayUnderXvfb
            COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:handover-studio> gui --frames 40
                    --width 1280 --height 720 --no-vsync --recording ${CMAKE_CURRENT_BINARY_DIR}/gui_replay.bag
-                   --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_replay.png)
-  set_tests_properties(GuiSmoke.ReplayUnderXvfb PROPERTIES FIXTURES_REQUIRED gui_replay_bag TIMEOUT 300)
+                   --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_replay.png
+                   --record ${CMAKE_CURRENT_BINARY_DIR}/gui_rerecorded.bag)
+  set_tests_properties(GuiSmoke.ReplayUnderXvfb PROPERTIES FIXTURES_REQUIRED gui_replay_bag FIXTURES_SETUP gui_rerecorded_bag
+                                                           TIMEOUT 300)
+  # what the studio recorded while it replayed (gui --record) is a bag that reads, with joint states
+  add_test(NAME GuiSmoke.StudioRecordingReads
+           COMMAND $<TARGET_FILE:handover-studio> bag info ${CMAKE_CURRENT_BINARY_DIR}/gui_rerecorded.bag)
+  set_tests_properties(GuiSmoke.StudioRecordingReads PROPERTIES FIXTURES_REQUIRED gui_rerecorded_bag TIMEOUT 60
+                                                                PASS_REGULAR_EXPRESSION "/joint_states +sensor_msgs/JointState")
 endif()
 
 # The executable as a user runs it: exit codes and messages.
