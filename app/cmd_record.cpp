@@ -55,6 +55,15 @@ std::shared_ptr<Source> make_robot_source(const RobotModel& model, const Params&
 #endif
 }
 
+ChosenSource choose_source(const Context& ctx, const RobotModel& model, const Scenario& scenario, std::uint64_t seed,
+                           const std::filesystem::path& recording, bool robot) {
+  if (!recording.empty() && robot) throw InputError({"--robot"}, "either --recording or --robot, not both");
+  if (!recording.empty())
+    return {RecordedSource{open_recording(ctx, model, recording), {}, {}}, "recording:" + recording.filename().string()};
+  if (robot) return {ExternalSource{make_robot_source(model, ctx.params, "--robot")}, "robot"};
+  return {SimulatedSource{scenario, seed}, "sim:" + scenario.name};
+}
+
 namespace {
 std::atomic<bool> g_record_stop{false};
 extern "C" void on_record_signal(int) { g_record_stop = true; }

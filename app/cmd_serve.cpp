@@ -7,7 +7,6 @@
 #include "live_session.hpp"
 #include "stream.hpp"
 
-#include "hs/common/error.hpp"
 #include "hs/sim/scenario.hpp"
 
 #include <spdlog/spdlog.h>
@@ -30,20 +29,12 @@ extern "C" void on_signal(int) { g_stop = true; }
 int serve(const Context& ctx, const ServeArgs& args) {
   const RobotModel model = load_robot(ctx);
   const bool replaying = !args.recording.empty();
-  if (replaying && args.robot) throw InputError({"--robot"}, "either --recording or --robot, not both");
   const Scenario scenario = replaying || args.robot ? Scenario{} : load_scenario(ctx.resolve(args.scenario));
   std::uint64_t seed = args.seed ? *args.seed : static_cast<std::uint64_t>(scenario.seed);
-  SessionSource source = SimulatedSource{scenario, seed};
-  std::string label = "sim:" + scenario.name;
-  if (replaying) {
-    source = RecordedSource{open_recording(ctx, model, args.recording), {}, {}};
-    label = "recording:" + args.recording.filename().string();
-  } else if (args.robot) {
-    source = ExternalSource{make_robot_source(model, ctx.params, "--robot")};
-    label = "robot";
-  }
+  ChosenSource chosen = choose_source(ctx, model, scenario, seed, args.recording, args.robot);
+  const std::string label = chosen.label;
   // the session first: the stream reads it until it is stopped (destroyed first)
-  LiveSession live(model, ctx.params, std::move(source), ctx.resolve(ctx.params.motion.bt.directory));
+  LiveSession live(model, ctx.params, std::move(chosen.source), ctx.resolve(ctx.params.motion.bt.directory));
   live.set_loop(replaying);  // a recording plays again from its start when it ends
   Stream stream(ctx, model,
                 {.mqtt_url = args.mqtt_url,

@@ -299,17 +299,9 @@ int gui(const Context& ctx, const GuiArgs& args) {
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330");
 
-    const bool replaying = !args.recording.empty();
-    SessionSource source = SimulatedSource{scenario, seed};
-    std::string source_label = "sim:" + scenario.name;
-    if (replaying) {
-      source = RecordedSource{open_recording(ctx, model, args.recording), {}, {}};
-      source_label = "recording:" + args.recording.filename().string();
-    } else if (args.robot) {
-      source = ExternalSource{make_robot_source(model, ctx.params, "--robot")};
-      source_label = "robot";
-    }
-    LiveSession live(model, ctx.params, std::move(source), ctx.resolve(ctx.params.motion.bt.directory));
+    ChosenSource chosen = choose_source(ctx, model, scenario, seed, args.recording, args.robot);
+    const std::string source_label = chosen.label;
+    LiveSession live(model, ctx.params, std::move(chosen.source), ctx.resolve(ctx.params.motion.bt.directory));
     if (!args.record.empty()) live.start_recording(args.record);
     ParamPanel panel(ctx.registry, live.initial_params());
     float seek_to = 0.0f;

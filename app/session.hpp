@@ -102,6 +102,15 @@ class Session {
   std::size_t sim_events_written_ = 0;
 };
 
+/// What a command runs on: the scenario (simulator), a recording, or the live robot, and the name the
+/// stream gives it. Throws InputError for both a recording and the robot, a bad recording, or no robot.
+struct ChosenSource {
+  SessionSource source;
+  std::string label;  ///< "sim:NAME", "recording:FILE", "robot"
+};
+ChosenSource choose_source(const Context& ctx, const RobotModel& model, const Scenario& scenario, std::uint64_t seed,
+                           const std::filesystem::path& recording, bool robot);
+
 /// The parameters a recording ran with at its start (its first revision), with `overrides` (YAML
 /// text) laid over them; `fallback` when it holds none. Throws InputError naming the recording or
 /// the overrides.
