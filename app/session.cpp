@@ -144,7 +144,7 @@ Scene Session::scene() const {
     for (const auto& e : world_->events()) s.phase_history.push_back({e.t, "", e.what, "simulator"});
   } else if (replay_) {
     // a simulated recording keeps the simulator's object and what its person did
-    if (auto object = replay_->recording().sim_object(t)) {
+    if (auto object = replay_->sim_object()) {
       object->radius = params_.object.radius;
       object->length = params_.object.length;
       s.object = *object;

@@ -257,7 +257,6 @@ struct Recording::Impl {
   std::vector<ParamRevision> params;
   std::vector<RecordedDecision> decisions;
   std::vector<std::pair<Seconds, std::string>> sim_events;
-  std::vector<std::pair<Seconds, Iso3>> sim_object;
   std::vector<std::pair<Seconds, std::string>> holders;
   std::map<std::string, TopicInfo> known;  // topics read by `read`, with the right type
   std::vector<std::string> input_topics;
@@ -343,7 +342,7 @@ void Recording::Impl::classify() {
     if (!known.count(topic)) warnings.push_back("no " + what + " on " + topic);
   for (const auto& [topic, info] : known)
     if (info.kind != Kind::kSession && info.kind != Kind::kPhase && info.kind != Kind::kParams &&
-        info.kind != Kind::kSimObject && info.kind != Kind::kSimEvents && info.kind != Kind::kOutput)
+        info.kind != Kind::kSimEvents && info.kind != Kind::kOutput)
       input_topics.push_back(topic);
 }
 
@@ -399,22 +398,13 @@ void Recording::Impl::read_meta() {
 
   std::vector<std::string> meta;
   for (const auto& [topic, info] : known)
-    if (info.kind == Kind::kPhase || info.kind == Kind::kParams || info.kind == Kind::kSimEvents || info.kind == Kind::kSimObject)
+    if (info.kind == Kind::kPhase || info.kind == Kind::kParams || info.kind == Kind::kSimEvents)
       meta.push_back(topic);
   if (meta.empty()) return;
   rosbag::View v(*bag, rosbag::TopicQuery(meta));
   for (const rosbag::MessageInstance& m : v) {
     const Kind kind = known.at(m.getTopic()).kind;
     const Seconds t = tb.from_ros(m.getTime());
-    if (kind == Kind::kSimObject) {
-      const auto p = m.instantiate<rm::msg::PoseStamped>();
-      try {
-        if (p) sim_object.emplace_back(t, rm::from_msg(p->pose));
-      } catch (const rm::BadMessage& e) {
-        warnings.push_back(m.getTopic() + ": " + e.what());
-      }
-      continue;
-    }
     const auto s = m.instantiate<rm::msg::StringMsg>();
     const auto j = s ? json::parse(rm::str(s->data), nullptr, false) : json();
     if (!j.is_object()) {
@@ -467,17 +457,10 @@ const std::vector<std::pair<Seconds, std::string>>& Recording::sim_events() cons
 
 const std::vector<std::pair<Seconds, std::string>>& Recording::sim_holders() const { return impl_->holders; }
 
-std::optional<SceneObject> Recording::sim_object(Seconds t) const {
-  const auto& poses = impl_->sim_object;
-  const auto it = std::upper_bound(poses.begin(), poses.end(), t, [](Seconds x, const auto& p) { return x < p.first; });
-  if (it == poses.begin()) return std::nullopt;
-  SceneObject o;
-  o.known = true;
-  o.pose = std::prev(it)->second;
+std::string Recording::sim_holder(Seconds t) const {
   const auto& h = impl_->holders;
-  const auto hit = std::upper_bound(h.begin(), h.end(), t, [](Seconds x, const auto& p) { return x < p.first; });
-  if (hit != h.begin()) o.holder = std::prev(hit)->second;
-  return o;
+  const auto it = std::upper_bound(h.begin(), h.end(), t, [](Seconds x, const auto& p) { return x < p.first; });
+  return it == h.begin() ? std::string() : std::prev(it)->second;
 }
 
 // The messages of one tick, gathered (absorb) and then made into the stack's values (finish): the
@@ -672,6 +655,15 @@ TickRecord Recording::Cursor::next(Seconds end, std::vector<std::string>* proble
 // Replay
 // ================================================================================================
 
+std::optional<SceneObject> ReplaySource::sim_object() const {
+  if (!sim_pose_) return std::nullopt;
+  SceneObject o;
+  o.known = true;
+  o.pose = *sim_pose_;
+  o.holder = recording_->sim_holder(now_);
+  return o;
+}
+
 ReplaySource::ReplaySource(std::shared_ptr<const Recording> recording, Seconds from)
     : recording_(std::move(recording)), cursor_(*recording_, from), now_(from) {}
 
@@ -680,6 +672,7 @@ SensorBatch ReplaySource::advance(Seconds until) {
   const Seconds end = seconds_from_ns(ns_from_seconds(until));
   last_ = cursor_.next(end, &problems_);
   now_ = end;
+  if (last_.sim_object) sim_pose_ = last_.sim_object;
   return last_.batch;
 }
 

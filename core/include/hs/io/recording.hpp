@@ -46,6 +46,7 @@ struct TickRecord {
   std::optional<Iso3> carried;
   OperatorInput op;
   Commands commands;
+  std::optional<Iso3> sim_object;  ///< the simulator's object in this tick, when recorded
 };
 
 /// A decision as recorded: a phase transition (from and to set) or a transfer trigger (`from` empty).
@@ -143,8 +144,8 @@ class Recording {
   /// Everything that reached the stack in (begin, end], as one tick. Bad messages are skipped and
   /// reported through `problems` (topic, time and what is wrong).
   TickRecord read(Seconds begin, Seconds end, std::vector<std::string>* problems = nullptr) const;
-  /// The simulator's object at or before `t`, if recorded.
-  std::optional<SceneObject> sim_object(Seconds t) const;
+  /// Who held the object at `t` by the simulator's truth (empty when not recorded).
+  std::string sim_holder(Seconds t) const;
 
   /// Reads on from a time, tick by tick, through one pass over the bag (what a replay does; `read`
   /// queries the index each time). The recording must outlive it.
@@ -188,6 +189,8 @@ class ReplaySource final : public Source {
   const OperatorInput& operator_input() const { return last_.op; }
   /// The commands recorded in the last advance (what the recorded stack sent).
   const Commands& recorded_commands() const { return last_.commands; }
+  /// The simulator's object as of the last advance (its pose comes tick by tick), if recorded.
+  std::optional<SceneObject> sim_object() const;
   /// Bad messages met so far.
   const std::vector<std::string>& problems() const { return problems_; }
   const Recording& recording() const { return *recording_; }
@@ -197,6 +200,7 @@ class ReplaySource final : public Source {
   Recording::Cursor cursor_;
   Seconds now_ = 0;
   TickRecord last_;
+  std::optional<Iso3> sim_pose_;
   std::vector<std::string> problems_;
 };
 
