@@ -93,7 +93,8 @@ TEST(Cli, RecordRerunAnnotateSnapshot) {
   EXPECT_EQ(summary["handovers"], summary["same"]);
   EXPECT_GE(summary["handovers"].get<int>(), 1) << r.output;
 
-  std::ofstream(dir + "/late.yaml") << "transfer:\n  visual:\n    distance: 0.02\n";
+  // 15 more tracker messages (0.5 s at 30 Hz) before the visual trigger fires
+  std::ofstream(dir + "/late.yaml") << "transfer:\n  visual:\n    consecutive: 35\n";
   r = run("rerun " + bag + " --with " + dir + "/late.yaml --out " + dir + "/late");
   EXPECT_EQ(r.status, 0) << r.output;
   summary = nlohmann::json::parse(std::ifstream(dir + "/late/summary.json"));

@@ -183,8 +183,10 @@ ArmPose parse_arm_pose(std::string_view text, const std::string& source, const s
 }
 
 std::pair<VecX, double> solve_position_ik(const KinematicChain& chain, const VecX& q_start, const Vec3& goal,
-                                          int iterations, double damping) {
-  VecX q = q_start.cwiseMax(chain.lower()).cwiseMin(chain.upper());
+                                          int iterations, double damping, const VecX* lower, const VecX* upper) {
+  const VecX lo = lower ? VecX(lower->cwiseMax(chain.lower())) : chain.lower();
+  const VecX hi = upper ? VecX(upper->cwiseMin(chain.upper())) : chain.upper();
+  VecX q = q_start.cwiseMax(lo).cwiseMin(hi);
   Iso3 tip;
   Mat6X j(6, chain.dof());
   double error = 0;
@@ -193,11 +195,25 @@ std::pair<VecX, double> solve_position_ik(const KinematicChain& chain, const Vec
     const Vec3 e = goal - tip.translation();
     error = e.norm();
     if (error < 1e-5) break;
-    // eq 7.5 on the position rows: dq = J^T (J J^T + lambda^2 I)^-1 e, steps of at most 5 cm
-    const Eigen::Matrix<double, 3, Eigen::Dynamic> jp = j.topRows<3>();
-    const Mat3 a = jp * jp.transpose() + damping * damping * Mat3::Identity();
+    // eq 7.5 on the position rows: dq = J^T (J J^T + lambda^2 I)^-1 e, steps of at most 5 cm; a
+    // joint on a bound that the step would push past is left out of the step (its column zeroed)
+    Eigen::Matrix<double, 3, Eigen::Dynamic> jp = j.topRows<3>();
     const Vec3 step = error > 0.05 ? Vec3(e * (0.05 / error)) : e;
-    q = (q + jp.transpose() * a.ldlt().solve(step)).cwiseMax(chain.lower()).cwiseMin(chain.upper());
+    VecX dq;
+    for (int pass = 0; pass < chain.dof(); ++pass) {
+      const Mat3 a = jp * jp.transpose() + damping * damping * Mat3::Identity();
+      dq = jp.transpose() * a.ldlt().solve(step);
+      bool dropped = false;
+      for (int i = 0; i < chain.dof(); ++i) {
+        const bool pushes = (q[i] >= hi[i] - 1e-12 && dq[i] > 0) || (q[i] <= lo[i] + 1e-12 && dq[i] < 0);
+        if (pushes && jp.col(i).squaredNorm() > 0) {
+          jp.col(i).setZero();
+          dropped = true;
+        }
+      }
+      if (!dropped) break;
+    }
+    q = (q + dq).cwiseMax(lo).cwiseMin(hi);
   }
   error = (goal - chain.fk(q).translation()).norm();
   return {q, error};

@@ -21,13 +21,23 @@ const BtDatabase& database() {
   return db;
 }
 
+// The thesis's BT as it was made (not fitted to the goal): the AT has to carry the hand there.
+const Params& unfitted() {
+  static const Params p = [] {
+    Params q;
+    q.motion.bt.fit_to_goal = false;
+    return q;
+  }();
+  return p;
+}
+
 TEST(Reach, ConvergesToReachableGoalsNearEachBt) {
   const RobotModel& model = test::floka();
   SelfCollisionChecker checker(model, params().model.collision);
   for (const auto& bt : database().all()) {
     // a goal 8-12 cm off the BT's end: the AT has to carry the hand there
     const Vec3 goal = bt.p_final() + Vec3(0.05, bt.arm == Side::kRight ? -0.06 : 0.06, 0.06);
-    const ReachTrial r = run_reach_trial(model, params(), database(), checker, bt.arm, goal, model.zero_state());
+    const ReachTrial r = run_reach_trial(model, unfitted(), database(), checker, bt.arm, goal, model.zero_state());
     EXPECT_EQ(r.outcome, ReachStatus::kReached) << bt.name << (bt.mirrored ? " (left)" : "") << ": " << r.reason;
     EXPECT_LE(r.final_error, params().motion.at.converge_distance) << bt.name;
     EXPECT_EQ(r.colliding_commands, 0);
@@ -53,7 +63,7 @@ TEST(Reach, ConvergesWithEitherOrientationStrategyAndAtOneKilohertz) {
   };
   for (const Variant v : {Variant{AdaptionOrientation::kAwayFromShoulder, 100.0},
                           Variant{AdaptionOrientation::kKeepBtEnd, 1000.0}}) {
-    Params p = params();
+    Params p = unfitted();
     p.motion.at.orientation = v.orientation;
     p.motion.at.rate = v.rate;
     for (const auto& bt : database().all()) {
@@ -190,6 +200,82 @@ TEST(Reach, AMovingGoalIsFollowed) {
   }
   EXPECT_EQ(reach.status(), ReachStatus::kReached) << reach.reason();
   EXPECT_LT((chain.fk(chain.extract(robot.q())).translation() - goal).norm(), p.motion.at.converge_distance);
+}
+
+// The fit: every BT, sent for a goal 8-12 cm off its end, ends on the goal itself, or as near as the
+// shoulder's speed limit allows (the hand-made BTs run it at the limit); its first waypoint moved
+// only by the minimum-jerk share of its time; and the hand is there about when the BT ends,
+// instead of after the slow adaption of the thesis's fixed BT end.
+TEST(Reach, TheBaseTrajectoryIsFittedToEndOnTheGoal) {
+  const RobotModel& model = test::floka();
+  SelfCollisionChecker checker(model, params().model.collision);
+  int on_goal = 0;
+  for (const auto& bt : database().all()) {
+    const KinematicChain& chain = database().chain(bt.arm);
+    const Vec3 goal = bt.p_final() + Vec3(0.05, bt.arm == Side::kRight ? -0.06 : 0.06, 0.06);
+    Reach reach(database(), bt.arm, checker);
+    ASSERT_TRUE(reach.start(0.0, goal, model.zero_state(), params().motion)) << reach.reason();
+    const BaseTrajectory& chosen = *reach.base_trajectory();  // the nearest BT, not always `bt`
+    const BaseTrajectory& sent = reach.sent_trajectory();
+    ASSERT_EQ(sent.points.size(), chosen.points.size());
+    const double off = (chain.fk(sent.points.back().q).translation() - goal).norm();
+    const double own = (chosen.p_final() - goal).norm();
+    EXPECT_LT(off, 0.7 * own) << bt.name << " -> " << chosen.name;
+    if (off < params().motion.bt.ik_tolerance) ++on_goal;
+    const VecX shift = sent.points.back().q - chosen.points.back().q;
+    const double u = chosen.points.front().duration / chosen.duration();
+    const double share = u * u * u * (10 - 15 * u + 6 * u * u);
+    EXPECT_LT((sent.points.front().q - chosen.points.front().q - share * shift).cwiseAbs().maxCoeff(), 1e-9) << bt.name;
+
+    const ReachTrial fitted = run_reach_trial(model, params(), database(), checker, bt.arm, goal, model.zero_state());
+    const ReachTrial plain = run_reach_trial(model, unfitted(), database(), checker, bt.arm, goal, model.zero_state());
+    EXPECT_EQ(fitted.outcome, ReachStatus::kReached) << bt.name << ": " << fitted.reason;
+    EXPECT_EQ(plain.outcome, ReachStatus::kReached) << bt.name << ": " << plain.reason;
+    EXPECT_LE(fitted.bt_speed_ratio, 1.0 + 1e-6) << bt.name << ": the fitted spline stays within the URDF limits";
+    EXPECT_EQ(fitted.colliding_commands, 0);
+    EXPECT_EQ(fitted.starved, 0);
+    if (off < params().motion.at.converge_distance) {
+      EXPECT_LE(fitted.time, chosen.duration() + 0.1) << bt.name << ": there when the BT ends";
+    }
+    EXPECT_LT(fitted.time, plain.time - 0.2) << bt.name << ": the adaption alone takes longer";
+  }
+  EXPECT_GE(on_goal, 8) << "of 12 BTs end on the goal";
+}
+
+// A goal that moves while the BT runs shifts the waypoints still ahead: the one being approached
+// is sent again unchanged (the JTC goes on where it is), the last one ends on the new goal.
+TEST(Reach, AGoalMovedDuringTheBaseTrajectoryRefitsTheWaypointsAhead) {
+  const RobotModel& model = test::floka();
+  const Params& p = params();
+  SelfCollisionChecker checker(model, p.model.collision);
+  const BaseTrajectory& bt = database().all().front();
+  ASSERT_GE(bt.points.size(), 3U);
+  const KinematicChain& chain = database().chain(bt.arm);
+  Reach reach(database(), bt.arm, checker);
+  const Vec3 goal = bt.p_final() + Vec3(0.04, 0.0, 0.03);
+  ASSERT_TRUE(reach.start(0.0, goal, model.zero_state(), p.motion)) << reach.reason();
+  const BaseTrajectory before = reach.sent_trajectory();
+  // the goal has not moved: nothing new is sent
+  EXPECT_FALSE(reach.step(0.2, model.zero_state(), p.motion));
+  const Vec3 moved = goal + Vec3(0.0, -0.03, 0.02);
+  reach.set_goal(moved);
+  const Seconds now = 0.2;
+  const auto again = reach.step(now, model.zero_state(), p.motion);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(reach.refits(), 1);
+  ASSERT_EQ(again->points.size(), bt.points.size());
+  EXPECT_NEAR(again->points.front().time_from_start, bt.points.front().duration - now, 1e-12);
+  EXPECT_LT((again->points.front().positions - before.points.front().q).cwiseAbs().maxCoeff(), 1e-12)
+      << "the waypoint being approached stays";
+  EXPECT_LT((chain.fk(again->points.back().positions).translation() - moved).norm(), p.motion.bt.ik_tolerance);
+  EXPECT_NEAR(again->points.back().time_from_start, bt.duration() - now, 1e-12);
+  // moved by less than refit_distance: nothing
+  reach.set_goal(moved + Vec3(0.0, 0.0, 0.5 * p.motion.bt.refit_distance));
+  EXPECT_FALSE(reach.step(0.3, model.zero_state(), p.motion));
+  // in the last segment nothing is left to shift: the AT follows
+  reach.set_goal(goal);
+  EXPECT_FALSE(reach.step(bt.duration() - bt.points.back().duration + 0.05, model.zero_state(), p.motion));
+  EXPECT_EQ(reach.refits(), 1);
 }
 
 }  // namespace

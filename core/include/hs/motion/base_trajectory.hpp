@@ -90,9 +90,11 @@ class BtDatabase {
   std::array<VecX, 2> ready_;
 };
 
-/// Damped-least-squares position IK (eq 7.5 iterated), within the joint limits, from q_start.
-/// Returns the joint values and the remaining position error [m].
+/// Damped-least-squares position IK (eq 7.5 iterated), within the joint limits (and within
+/// [lower, upper] when given), from q_start. Returns the joint values and the remaining position
+/// error [m].
 std::pair<VecX, double> solve_position_ik(const KinematicChain& chain, const VecX& q_start, const Vec3& goal,
-                                          int iterations, double damping);
+                                          int iterations, double damping, const VecX* lower = nullptr,
+                                          const VecX* upper = nullptr);
 
 }  // namespace hs

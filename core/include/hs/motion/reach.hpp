@@ -1,7 +1,15 @@
 // One reaching motion of one arm (HANDOVER.md §7, thesis 7.2): goal validation, base-trajectory
 // selection (eq 7.1), the BT sent as one JTC trajectory after its whole joint path was checked for
 // self-collision, then — `blend_before_end` before the BT ends — the adaption (AT) replaces it by
-// trajectory replacement and carries the hand to the (possibly moving) goal. Every command it
+// trajectory replacement and carries the hand to the (possibly moving) goal.
+//
+// With `motion.bt.fit_to_goal` the BT is fitted to the goal: each waypoint is shifted in joint space
+// by a share of (goal IK solution - BT end) that grows smoothly (minimum-jerk profile over the BT's
+// time) from nothing at the start to all of it at the end. The gesture keeps its shape, its start
+// and its timing, and ends on the goal — or as near as each joint's limits and speed limit allow
+// (the IK is solved inside that box; the hand-made BTs run the shoulder at its limit already). While the BT runs, a goal that moved by `refit_distance`
+// shifts the waypoints still ahead again (the one being approached stays, so the JTC's replacement
+// is seamless); the AT follows what changes after the last waypoint began. Every command it
 // returns has been checked; what it refuses to send is reported in `reason()`.
 //
 // Call start() once, then step() at the adaption rate with the robot's current joints; send what
@@ -56,8 +64,12 @@ class Reach {
   Seconds started() const { return start_; }
   std::optional<Seconds> reached_at() const { return reached_at_; }
   Seconds blend_time() const { return blend_at_; }
-  /// The selected BT (nullptr before start or when rejected).
+  /// The selected BT as in the database (nullptr before start or when rejected).
   const BaseTrajectory* base_trajectory() const;
+  /// The BT as last sent: fitted to the goal, or the database's (empty before start).
+  const BaseTrajectory& sent_trajectory() const { return sent_bt_; }
+  /// Times the BT was fitted to a moved goal while it ran.
+  int refits() const { return refits_; }
   double epsilon() const { return epsilon_; }
   /// Handover-frame distance to the goal at the last step [m].
   double error() const { return error_; }
@@ -85,6 +97,17 @@ class Reach {
   std::vector<Vec3> bt_trace_, at_trace_;
   std::vector<VecX> at_path_;
   int sent_ = 0;
+  BaseTrajectory sent_bt_;  ///< the BT as last sent (fitted or as in the database)
+  Vec3 fit_goal_ = Vec3::Zero();  ///< the goal it was last fitted to
+  int refits_ = 0;
+
+  /// `bt` with its waypoints from index `first` on shifted (minimum-jerk profile from the waypoint
+  /// before `first`) so that it ends on `goal`, or as near as the joint limits, the speed limits and
+  /// `fit_max_change` allow, clear of the body (nothing when no shift is possible).
+  std::optional<BaseTrajectory> fit(const BaseTrajectory& bt, std::size_t first, const Vec3& goal, const VecX& robot_q,
+                                    const MotionParams& p) const;
+  /// While the BT runs: its remaining waypoints fitted to a goal that moved, timed from now.
+  std::optional<JointTrajectory> refit(Seconds now, const VecX& robot_q, const MotionParams& p);
 };
 
 /// The arm's JTC name ("right_arm", "left_arm").

@@ -13,6 +13,12 @@ struct BaseTrajectoryParams {
   double ik_damping = 0.05;        // [m] lambda of the validation IK
   double ik_tolerance = 0.01;      // [m] a goal is reachable when the IK gets this close
   double check_step = 0.02;        // [rad] the BT's joint path is collision-checked at this spacing
+  // fitting the BT to the goal: its waypoints are shifted in joint space, smoothly from nothing at the
+  // start to the goal's IK solution at the end, so that the gesture ends on the goal instead of at
+  // its hand-made end (the adaption then only follows the goal's late changes)
+  bool fit_to_goal = true;
+  double fit_max_change = 0.6;     // [rad] largest joint shift of the fit (larger ones are scaled down)
+  double refit_distance = 0.01;    // [m] the BT's remaining waypoints are shifted again when the goal moved this far
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -27,6 +33,12 @@ struct BaseTrajectoryParams {
                        .doc = "a goal the IK gets this close to is reachable"});
     v(s.check_step, {.name = "check_step", .unit = "rad", .min = 0.001, .max = 0.2, .live = true,
                      .doc = "joint-space spacing of the base trajectory's collision check"});
+    v(s.fit_to_goal, {.name = "fit_to_goal", .live = true,
+                      .doc = "shift the BT's waypoints so that it ends on the goal (off: the thesis's fixed BT end, the adaption covers the gap)"});
+    v(s.fit_max_change, {.name = "fit_max_change", .unit = "rad", .min = 0, .max = 3, .live = true,
+                         .doc = "largest joint shift of the fit; larger ones are scaled down"});
+    v(s.refit_distance, {.name = "refit_distance", .unit = "m", .min = 0.001, .max = 0.5, .live = true,
+                         .doc = "the BT's waypoints still ahead are fitted again when the goal moved this far"});
   }
 };
 
