@@ -108,6 +108,7 @@ sim:
     settled_speed: 0.05  # a robot hand slower than this looks stopped to the person [m/s] range 0..0.5
     settled_time: 0.7  # the person meets a stopped robot hand, or steps in, after it stood this long [s] range 0..5
     step_in_after: 1.5  # the person steps closer not before this long after the own reach ended [s] range 0..10
+    early_step: 0.25  # an in-motion giver steps this far towards the robot once the robot's reach comes (0: stands) [m] range 0..0.6
     retract_duration: 0.9  # hand retraction time [s] range 0.2..5
     mix_naive: 0.5  # weight of naive persons in a mix range 0..1
     mix_semi: 0.3  # weight of semi-experienced persons in a mix range 0..1

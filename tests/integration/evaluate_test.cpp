@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hs::app {
@@ -112,6 +113,40 @@ TEST(Evaluate, TheReachEndsWhereTheHandsMeet) {
     EXPECT_LT(r.min_palm_distance, EvaluateLimits{}.close_distance);
     EXPECT_EQ(r.reach_end(), r.close_time);
   }
+}
+
+// The early give (task 7): a person asked to hand over in motion steps in as the robot's hand
+// comes and pushes the object into it, and the force trigger comes while the base trajectory still
+// runs (the in-motion shortcut) in most trials; every one succeeds. Measured 23 of 30 in `evaluate`.
+TEST(Evaluate, TheEarlyGiveIsTakenInMotion) {
+  int in_motion = 0;
+  for (std::uint64_t seed = 100; seed < 106; ++seed) {
+    const EvaluationRecord r = run(task_trial("task07_early_give.yaml", PersonaChoice::kSemi, seed));
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + r.reason);
+    EXPECT_EQ(r.outcome, TrialOutcome::kSuccess);
+    if (r.in_motion) {
+      ++in_motion;
+      ASSERT_TRUE(r.trigger && r.transfer_entry && r.reach_start);
+      EXPECT_EQ(*r.trigger, TransitionCause::kForce) << "a push into the moving hand";
+      // (the reach starts when the arm is seen moving, a tick or two after the BT was sent)
+      EXPECT_LT(*r.transfer_entry - *r.reach_start, 1.55) << "before the 1.5 s base trajectory is over";
+    }
+  }
+  EXPECT_GE(in_motion, 3) << "of 6";
+}
+
+// The base trajectory is fitted to the predicted OTP: receiving reaches end about when the 1.5 s
+// base trajectory does (the thesis's fixed BT end and 0.15 rad/s adaption took 2.2-2.3 s).
+TEST(Evaluate, AReceivingReachEndsWithItsBaseTrajectory) {
+  std::vector<double> reach;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const EvaluationRecord r = run(task_trial("task03_visual_give.yaml", PersonaChoice::kNaive, seed));
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + r.reason);
+    ASSERT_EQ(r.outcome, TrialOutcome::kSuccess);
+    reach.push_back(r.reach_s());
+  }
+  std::sort(reach.begin(), reach.end());
+  EXPECT_LT(0.5 * (reach[1] + reach[2]), 1.7) << "median of 4";
 }
 
 TEST(Evaluate, ATrialStopsAtItsTimeLimit) {

@@ -8,6 +8,10 @@ namespace hs {
 namespace {
 
 constexpr double kGravity = 9.81;
+constexpr double kClosestStop = 0.75;     // [m] nobody stands closer to the robot torso
+constexpr double kRobotReachSpeed = 0.42;  // [m/s] a robot hand coming this fast is on its way (a reach: up to 0.55; the readiness motion: 0.35)
+constexpr double kRobotReachDistance = 0.1;  // [m] ... and has come this much closer since the person stood and reached
+constexpr double kLungeDuration = 0.6;    // [s] an early person's step towards the robot's coming hand
 
 double min_jerk(double tau) {
   tau = std::clamp(tau, 0.0, 1.0);
@@ -80,7 +84,7 @@ SimHuman::SimHuman(const SimHumanParams& params, const Scenario& scenario, doubl
   double force = 0.0;
   if (style == TransferStyle::kRandom) {
     if (rng_.chance(persona.early_share)) {
-      style = TransferStyle::kEarly;  // takes the in-motion shortcut
+      style = TransferStyle::kEarly;  // takes the in-motion shortcut, unprompted: pushes gently
       force = giver_ ? rng_.uniform(0.3, p_.gentle_pull) : rng_.uniform(p_.strong_force_min, p_.strong_force_max);
     } else if (rng_.chance(persona.no_force_share)) {
       style = TransferStyle::kHold;
@@ -97,7 +101,9 @@ SimHuman::SimHuman(const SimHumanParams& params, const Scenario& scenario, doubl
     if (style == TransferStyle::kPush && !giver_) style = TransferStyle::kHold;  // one cannot push when taking
     if (style == TransferStyle::kPull && giver_) style = TransferStyle::kHold;
   } else if (style == TransferStyle::kEarly) {
-    force = giver_ ? rng_.uniform(0.3, p_.gentle_pull) : rng_.uniform(p_.strong_force_min, p_.strong_force_max);
+    // asked to hand over in motion (task 7, 8), the object is pressed into (or pulled from) a
+    // moving hand firmly, as the thesis found in-motion handovers to need more of the person's force
+    force = rng_.uniform(p_.strong_force_min, p_.strong_force_max);
   } else if (style == TransferStyle::kRegrasp && !giver_) {
     style = TransferStyle::kHold;
   }
@@ -105,12 +111,13 @@ SimHuman::SimHuman(const SimHumanParams& params, const Scenario& scenario, doubl
   truth_.force = force;
 
   reaction_ = rng_.clamped_normal(persona.reaction_mean, persona.reaction_sd, -1.5, 6.0);
+  // early: 0.6-1.4 s after the robot's arm sets off (below: onset + 1.8 s + reaction)
   if (style == TransferStyle::kEarly) reaction_ = -rng_.uniform(0.4, 1.2);
   truth_.reaction = reaction_;
   extra_delay_ = rng_.chance(persona.delay_share) ? rng_.uniform(0.5, 2.5) : 0.0;
   if (style == TransferStyle::kEarly) extra_delay_ = 0.0;
 
-  truth_.stop_distance = rng_.clamped_normal(p_.stop_distance_mean, p_.stop_distance_sd, 0.75, 1.6);
+  truth_.stop_distance = rng_.clamped_normal(p_.stop_distance_mean, p_.stop_distance_sd, kClosestStop, 1.6);
   truth_.reach_duration = rng_.clamped_normal(p_.reach_duration_mean, p_.reach_duration_sd, 0.6, 2.2);
   if (style == TransferStyle::kEarly) truth_.reach_duration *= 0.8;
   // 0.65 m in front of the giver at the usual 1.16 m apart: close to the midpoint, so it scales with
@@ -259,6 +266,36 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     body_.root = start_root_ + (stop_root_ - start_root_) * s;
   }
 
+  // ---- as early as possible, in motion: standing a metre off with an arm of 0.6 m, the giver
+  // steps towards the robot as its hand comes (a lunge), to put the object into it on the way and
+  // not where it stops (a taker does not: its grip closes only as the robot's hand slows, and the
+  // step made no take an in-motion one) (once the robot's reach is on its way — not at its readiness motion, which the person
+  // answers with the own reach; not while still walking in; never closer than people stop)
+  const bool reaching_out = truth_.phase == HumanPhase::kReach || truth_.phase == HumanPhase::kTransfer;
+  const Vec3 towards_robot = horizontal(view.robot_torso) - horizontal(body_.root);
+  double coming = 0.0, hand_gap = 1e9;  // the robot's hands: fastest speed towards the person, nearest one
+  for (const auto& rh : view.robot_hands) {
+    coming = std::max(coming, -rh.velocity.dot(unit_or(towards_robot, Vec3::Zero())));
+    hand_gap = std::min(hand_gap, horizontal(rh.handover.translation() - body_.root).norm());
+  }
+  const bool walking = t - walk_start_ < walk_duration_;
+  if (!reaching_out || walking) hand_gap_at_reach_ = hand_gap;  // (the own walk brings it closer too)
+  if (giver_ && truth_.style == TransferStyle::kEarly && p_.early_step > 0 && !stepped_ && reaching_out && !walking &&
+      coming >= kRobotReachSpeed && hand_gap < hand_gap_at_reach_ - kRobotReachDistance) {
+    const Vec3& towards = towards_robot;
+    const double step = std::min(p_.early_step, towards.norm() - kClosestStop);
+    stepped_ = true;
+    if (step > 0.02) {
+      const Vec3 shift = unit_or(towards, Vec3::Zero()) * step;
+      start_root_ = body_.root;
+      stop_root_ = body_.root + shift;
+      walk_start_ = t;
+      walk_duration_ = kLungeDuration;
+      reach_to_ += shift;
+      truth_.planned_otp += shift;
+    }
+  }
+
   // ---- the phases --------------------------------------------------------------------------
   switch (truth_.phase) {
     case HumanPhase::kApproach:
@@ -302,6 +339,13 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         const double w = std::clamp((0.95 * (upper_arm_ + forearm_ + hand_len_) + 0.1 - to_shoulder) / 0.3, 0.0, 1.0);
         reach_to_ = truth_.planned_otp + w * (grip_target - truth_.planned_otp);
       }
+      if (giver_ && grip_ && !robot_holds && truth_.style == TransferStyle::kEarly) {
+        // the early giver brings the object to the robot's hand as it comes, once it is within reach
+        const Vec3 palm_goal = robot_hand.handover.translation() - object_offset_;
+        const double to_shoulder = (palm_goal - body_.shoulder[static_cast<std::size_t>(side)]).norm();
+        const double w = std::clamp((0.95 * (upper_arm_ + forearm_ + hand_len_) + 0.1 - to_shoulder) / 0.3, 0.0, 1.0);
+        reach_to_ = truth_.planned_otp + w * (palm_goal - truth_.planned_otp);
+      }
       palm_ = reach_position(t);
       if (t - reach_t0_ >= reach_T_) {
         if (truth_.phase == HumanPhase::kReach) truth_.reach_end = t;
@@ -344,8 +388,14 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
           last_meet_ = t;
           reach_to_ += gap;
         }
-        // hold still (with sway); a pusher moves the object into the robot's hand
+        // hold still (with sway); a pusher moves the object into the robot's hand; an early giver
+        // keeps bringing it to the robot's hand while that is still on its way
         Vec3 hold = reach_to_;
+        if (truth_.style == TransferStyle::kEarly && grip_ && !robot_holds) {
+          const Vec3 palm_goal = robot_hand.handover.translation() - object_offset_;
+          const double to_shoulder = (palm_goal - body_.shoulder[static_cast<std::size_t>(side)]).norm();
+          if (to_shoulder < 0.97 * (upper_arm_ + forearm_ + hand_len_)) hold = palm_goal;
+        }
         const double sway = p_.sway;
         hold += Vec3(sway * std::sin(2.7 * t), sway * std::sin(3.3 * t + 1.0), 0.6 * sway * std::sin(2.1 * t + 2.0));
         const bool robot_near = near_dist < 0.06;

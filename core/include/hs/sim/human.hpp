@@ -157,6 +157,7 @@ class SimHuman {
   HumanView last_view_;
   bool withdrew_ = false;
   bool stepped_ = false;  ///< stepped closer once because the robot's hand stayed out of reach
+  double hand_gap_at_reach_ = -1;  ///< [m] the robot's nearest hand from the person when the own reach began
   Seconds last_meet_ = -1;  ///< last brought the object into the robot's stopped hand then
   double withdraw_wait_ = 1.2;  // [s] pause before offering again
 };
