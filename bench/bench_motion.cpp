@@ -1,7 +1,9 @@
 // Reaching: one damped-least-squares step (Jacobian + eq 7.5 on the 6-D task) against KDL's
 // velocity IK solvers ChainIkSolverVel_wdls and ChainIkSolverVel_pinv, which compute the same from
-// the joints and a Cartesian twist; the whole adaption cycle with its self-collision check; and one
-// whole simulated reach (BT + AT) of the reach map.
+// the joints and a Cartesian twist; the whole adaption cycle with its self-collision check; the
+// start of a reach with the BT fitted to the goal against the BT as made (the thesis: selection,
+// validation and the path's collision check only); and one whole simulated reach (BT + AT) of the
+// reach map.
 #include "harness.hpp"
 
 #include "hs/model/kdl_reference.hpp"
@@ -113,6 +115,23 @@ void BM_at_cycle(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(at.step(robot[k++ & 1023], f.params.motion.at));
 }
 BENCHMARK(BM_at_cycle)->Name("at_cycle/right_arm/hs");
+
+// The start of a reach for a goal 8 cm off the BT's end: goal validation, selection, (the fit: the
+// speed-limit box, the bounded IK, the fitted path's collision check,) the BT's collision check.
+void reach_start(benchmark::State& state, bool fit) {
+  auto& f = fixture();
+  static const BtDatabase db(f.model, f.params, asset_root() / f.params.motion.bt.directory);
+  SelfCollisionChecker checker(f.model, f.params.model.collision);
+  MotionParams p = f.params.motion;
+  p.bt.fit_to_goal = fit;
+  const Vec3 goal = db.all().front().p_final() + Vec3(0.05, -0.04, 0.05);
+  Reach reach(db, Side::kRight, checker);
+  for (auto _ : state) benchmark::DoNotOptimize(reach.start(0.0, goal, f.model.zero_state(), p));
+}
+void BM_reach_start_fitted(benchmark::State& state) { reach_start(state, true); }
+void BM_reach_start_as_made(benchmark::State& state) { reach_start(state, false); }
+BENCHMARK(BM_reach_start_fitted)->Name("reach_start/right_arm/hs_fitted")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_reach_start_as_made)->Name("reach_start/right_arm/as_made_ref")->Unit(benchmark::kMillisecond);
 
 // One target of the reach map: goal validation, BT and AT in the simulated robot at 1 kHz.
 void BM_reach_trial(benchmark::State& state) {
