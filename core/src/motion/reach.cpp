@@ -133,7 +133,6 @@ std::optional<BaseTrajectory> Reach::fit(const BaseTrajectory& bt, std::size_t f
   return std::nullopt;
 }
 
-
 Reach::Reach(const BtDatabase& database, Side arm, const SelfCollisionChecker& checker,
              const SelfCollisionChecker* clearance)
     : db_(database),

@@ -8,10 +8,11 @@ namespace hs {
 namespace {
 
 constexpr double kGravity = 9.81;
-constexpr double kClosestStop = 0.75;     // [m] nobody stands closer to the robot torso
-constexpr double kRobotReachSpeed = 0.42;  // [m/s] a robot hand coming this fast is on its way (a reach: up to 0.55; the readiness motion: 0.35)
-constexpr double kRobotReachDistance = 0.1;  // [m] ... and has come this much closer since the person stood and reached
-constexpr double kLungeDuration = 0.6;    // [s] an early person's step towards the robot's coming hand
+constexpr double kClosestStop = 0.75;         // [m] nobody stands closer to the robot torso
+// a robot hand coming this fast is on its way (a reach: up to 0.55 m/s; the readiness motion: 0.35)
+constexpr double kRobotReachSpeed = 0.42;     // [m/s]
+constexpr double kRobotReachDistance = 0.1;   // [m] ... and has come this much closer since the person stood and reached
+constexpr double kLungeDuration = 0.6;        // [s] an early giver's step towards the robot's coming hand
 
 double min_jerk(double tau) {
   tau = std::clamp(tau, 0.0, 1.0);
@@ -268,9 +269,10 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
 
   // ---- as early as possible, in motion: standing a metre off with an arm of 0.6 m, the giver
   // steps towards the robot as its hand comes (a lunge), to put the object into it on the way and
-  // not where it stops (a taker does not: its grip closes only as the robot's hand slows, and the
-  // step made no take an in-motion one) (once the robot's reach is on its way — not at its readiness motion, which the person
-  // answers with the own reach; not while still walking in; never closer than people stop)
+  // not where it stops. Only once the robot's reach is on its way (not at the readiness motion,
+  // which the person answers with the own reach), not while still walking in, never closer than
+  // people stop. (A taker does not step: its grip closes only as the robot's hand slows, and the
+  // step brought no take into the motion.)
   const bool reaching_out = truth_.phase == HumanPhase::kReach || truth_.phase == HumanPhase::kTransfer;
   const Vec3 towards_robot = horizontal(view.robot_torso) - horizontal(body_.root);
   double coming = 0.0, hand_gap = 1e9;  // the robot's hands: fastest speed towards the person, nearest one
@@ -282,11 +284,10 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
   if (!reaching_out || walking) hand_gap_at_reach_ = hand_gap;  // (the own walk brings it closer too)
   if (giver_ && truth_.style == TransferStyle::kEarly && p_.early_step > 0 && !stepped_ && reaching_out && !walking &&
       coming >= kRobotReachSpeed && hand_gap < hand_gap_at_reach_ - kRobotReachDistance) {
-    const Vec3& towards = towards_robot;
-    const double step = std::min(p_.early_step, towards.norm() - kClosestStop);
+    const double step = std::min(p_.early_step, towards_robot.norm() - kClosestStop);
     stepped_ = true;
     if (step > 0.02) {
-      const Vec3 shift = unit_or(towards, Vec3::Zero()) * step;
+      const Vec3 shift = unit_or(towards_robot, Vec3::Zero()) * step;
       start_root_ = body_.root;
       stop_root_ = body_.root + shift;
       walk_start_ = t;
@@ -295,6 +296,11 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       truth_.planned_otp += shift;
     }
   }
+
+  // where an early giver's hand brings the object: into the robot's hand (and how far that is)
+  const double arm = upper_arm_ + forearm_ + hand_len_;
+  const Vec3 early_palm_goal = robot_hand.handover.translation() - object_offset_;
+  const double early_to_shoulder = (early_palm_goal - body_.shoulder[static_cast<std::size_t>(side)]).norm();
 
   // ---- the phases --------------------------------------------------------------------------
   switch (truth_.phase) {
@@ -341,10 +347,8 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       }
       if (giver_ && grip_ && !robot_holds && truth_.style == TransferStyle::kEarly) {
         // the early giver brings the object to the robot's hand as it comes, once it is within reach
-        const Vec3 palm_goal = robot_hand.handover.translation() - object_offset_;
-        const double to_shoulder = (palm_goal - body_.shoulder[static_cast<std::size_t>(side)]).norm();
-        const double w = std::clamp((0.95 * (upper_arm_ + forearm_ + hand_len_) + 0.1 - to_shoulder) / 0.3, 0.0, 1.0);
-        reach_to_ = truth_.planned_otp + w * (palm_goal - truth_.planned_otp);
+        const double w = std::clamp((0.95 * arm + 0.1 - early_to_shoulder) / 0.3, 0.0, 1.0);
+        reach_to_ = truth_.planned_otp + w * (early_palm_goal - truth_.planned_otp);
       }
       palm_ = reach_position(t);
       if (t - reach_t0_ >= reach_T_) {
@@ -391,11 +395,8 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         // hold still (with sway); a pusher moves the object into the robot's hand; an early giver
         // keeps bringing it to the robot's hand while that is still on its way
         Vec3 hold = reach_to_;
-        if (truth_.style == TransferStyle::kEarly && grip_ && !robot_holds) {
-          const Vec3 palm_goal = robot_hand.handover.translation() - object_offset_;
-          const double to_shoulder = (palm_goal - body_.shoulder[static_cast<std::size_t>(side)]).norm();
-          if (to_shoulder < 0.97 * (upper_arm_ + forearm_ + hand_len_)) hold = palm_goal;
-        }
+        if (truth_.style == TransferStyle::kEarly && grip_ && !robot_holds && early_to_shoulder < 0.97 * arm)
+          hold = early_palm_goal;
         const double sway = p_.sway;
         hold += Vec3(sway * std::sin(2.7 * t), sway * std::sin(3.3 * t + 1.0), 0.6 * sway * std::sin(2.1 * t + 2.0));
         const bool robot_near = near_dist < 0.06;
