@@ -215,7 +215,7 @@ motion:
     ik_tolerance: 0.01  # a goal the IK gets this close to is reachable [m] range 1e-04..0.2 (live)
     check_step: 0.02  # joint-space spacing of the base trajectory's collision check [rad] range 0.001..0.2 (live)
     fit_to_goal: true  # shift the BT's waypoints so that it ends on the goal (off: the thesis's fixed BT end, the adaption covers the gap) (live)
-    fit_max_change: 0.6  # largest joint shift of the fit; larger ones are scaled down [rad] range 0..3 (live)
+    fit_max_change: 0.6  # no joint is shifted further than this by the fit [rad] range 0..3 (live)
     refit_distance: 0.01  # the BT's waypoints still ahead are fitted again when the goal moved this far [m] range 0.001..0.5 (live)
   at:
     rate: 100  # adaption cycles per second [Hz] range 10..1000

@@ -180,28 +180,35 @@ std::optional<JointTrajectory> Reach::start(Seconds now, const Vec3& goal, const
   // fitted to the goal as far as the limits, the speed limits and the body allow; else the BT as
   // it was made (the adaption covers the gap)
   sent_bt_ = bt;
+  bool fitted = false;
   if (p.bt.fit_to_goal) {
-    if (auto fitted = fit(bt, 0, goal, robot_q, p)) sent_bt_ = std::move(*fitted);
+    if (auto f = fit(bt, 0, goal, robot_q, p)) {
+      sent_bt_ = std::move(*f);
+      fitted = true;
+    }
     fit_goal_ = goal;
   }
   // the whole joint path, from where the arm is through every waypoint, before anything moves
-  const ArmValidity validity(chain, checker_, robot_q);
-  VecX from = chain.extract(robot_q);
-  double t = 0;
-  for (const auto& point : sent_bt_.points) {
-    double s = 0;
-    if (!validity.segment(from, point.q, p.bt.check_step, nullptr, &s)) {
-      const auto pairs = validity.colliding_pairs(from + s * (point.q - from));
-      std::ostringstream m;
-      m << "base trajectory '" << bt.name << "' would collide at " << t + s * point.duration << " s ("
-        << (pairs.empty() ? std::string("self-collision") : pairs.front().first + " - " + pairs.front().second)
-        << ")";
-      status_ = ReachStatus::kCollisionStop;
-      reason_ = m.str();
-      return std::nullopt;
+  // (a fitted one was checked in fit())
+  if (!fitted) {
+    const ArmValidity validity(chain, checker_, robot_q);
+    VecX from = chain.extract(robot_q);
+    double t = 0;
+    for (const auto& point : bt.points) {
+      double s = 0;
+      if (!validity.segment(from, point.q, p.bt.check_step, nullptr, &s)) {
+        const auto pairs = validity.colliding_pairs(from + s * (point.q - from));
+        std::ostringstream m;
+        m << "base trajectory '" << bt.name << "' would collide at " << t + s * point.duration << " s ("
+          << (pairs.empty() ? std::string("self-collision") : pairs.front().first + " - " + pairs.front().second)
+          << ")";
+        status_ = ReachStatus::kCollisionStop;
+        reason_ = m.str();
+        return std::nullopt;
+      }
+      from = point.q;
+      t += point.duration;
     }
-    from = point.q;
-    t += point.duration;
   }
   status_ = ReachStatus::kBaseTrajectory;
   blend_at_ = now + std::max(0.0, bt.duration() - p.at.blend_before_end);

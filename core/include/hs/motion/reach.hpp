@@ -7,9 +7,10 @@
 // by a share of (goal IK solution - BT end) that grows smoothly (minimum-jerk profile over the BT's
 // time) from nothing at the start to all of it at the end. The gesture keeps its shape, its start
 // and its timing, and ends on the goal — or as near as each joint's limits and speed limit allow
-// (the IK is solved inside that box; the hand-made BTs run the shoulder at its limit already). While the BT runs, a goal that moved by `refit_distance`
-// shifts the waypoints still ahead again (the one being approached stays, so the JTC's replacement
-// is seamless); the AT follows what changes after the last waypoint began. Every command it
+// (the IK is solved inside that box; the hand-made BTs run the shoulder at its limit already).
+// While the BT runs, a goal that moved by `refit_distance` shifts the waypoints still ahead again
+// (the one being approached stays, so the JTC's replacement is seamless); the AT follows what
+// changes after the last waypoint began. Every command it
 // returns has been checked; what it refuses to send is reported in `reason()`.
 //
 // Call start() once, then step() at the adaption rate with the robot's current joints; send what

@@ -17,7 +17,7 @@ struct BaseTrajectoryParams {
   // start to the goal's IK solution at the end, so that the gesture ends on the goal instead of at
   // its hand-made end (the adaption then only follows the goal's late changes)
   bool fit_to_goal = true;
-  double fit_max_change = 0.6;     // [rad] largest joint shift of the fit (larger ones are scaled down)
+  double fit_max_change = 0.6;     // [rad] no joint is shifted further by the fit
   double refit_distance = 0.01;    // [m] the BT's remaining waypoints are shifted again when the goal moved this far
 
   template <class S, class V>
@@ -36,7 +36,7 @@ struct BaseTrajectoryParams {
     v(s.fit_to_goal, {.name = "fit_to_goal", .live = true,
                       .doc = "shift the BT's waypoints so that it ends on the goal (off: the thesis's fixed BT end, the adaption covers the gap)"});
     v(s.fit_max_change, {.name = "fit_max_change", .unit = "rad", .min = 0, .max = 3, .live = true,
-                         .doc = "largest joint shift of the fit; larger ones are scaled down"});
+                         .doc = "no joint is shifted further than this by the fit"});
     v(s.refit_distance, {.name = "refit_distance", .unit = "m", .min = 0.001, .max = 0.5, .live = true,
                          .doc = "the BT's waypoints still ahead are fitted again when the goal moved this far"});
   }
