@@ -115,24 +115,39 @@ TEST(Evaluate, TheReachEndsWhereTheHandsMeet) {
   }
 }
 
+// The in-motion trials of a task over seeds [first, end): every one succeeds, and an in-motion one
+// (the transfer began in the base reach, straight from the base trajectory) is force-triggered.
+std::vector<EvaluationRecord> in_motion_trials(const char* task, std::uint64_t first, std::uint64_t end) {
+  std::vector<EvaluationRecord> out;
+  for (std::uint64_t seed = first; seed < end; ++seed) {
+    const EvaluationRecord r = run(task_trial(task, PersonaChoice::kSemi, seed));
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + r.reason);
+    EXPECT_EQ(r.outcome, TrialOutcome::kSuccess);
+    if (!r.in_motion) continue;
+    EXPECT_TRUE(r.trigger && *r.trigger == TransitionCause::kForce) << "a push or pull on the moving hand";
+    out.push_back(r);
+  }
+  return out;
+}
+
 // The early give (task 7): a person asked to hand over in motion steps in as the robot's hand
 // comes and pushes the object into it, and the force trigger comes while the base trajectory still
 // runs (the in-motion shortcut) in most trials; every one succeeds. Measured 23 of 30 in `evaluate`.
 TEST(Evaluate, TheEarlyGiveIsTakenInMotion) {
-  int in_motion = 0;
-  for (std::uint64_t seed = 100; seed < 106; ++seed) {
-    const EvaluationRecord r = run(task_trial("task07_early_give.yaml", PersonaChoice::kSemi, seed));
-    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + r.reason);
-    EXPECT_EQ(r.outcome, TrialOutcome::kSuccess);
-    if (r.in_motion) {
-      ++in_motion;
-      ASSERT_TRUE(r.trigger && r.transfer_entry && r.reach_start);
-      EXPECT_EQ(*r.trigger, TransitionCause::kForce) << "a push into the moving hand";
-      // (the reach starts when the arm is seen moving, a tick or two after the BT was sent)
-      EXPECT_LT(*r.transfer_entry - *r.reach_start, 1.55) << "before the 1.5 s base trajectory is over";
-    }
+  const auto moving = in_motion_trials("task07_early_give.yaml", 100, 106);
+  EXPECT_GE(moving.size(), 3u) << "of 6";
+  for (const EvaluationRecord& r : moving) {
+    ASSERT_TRUE(r.transfer_entry && r.reach_start);
+    // (the reach starts when the arm is seen moving, a tick or two after the BT was sent)
+    EXPECT_LT(*r.transfer_entry - *r.reach_start, 1.55) << "before the 1.5 s base trajectory is over";
   }
-  EXPECT_GE(in_motion, 3) << "of 6";
+}
+
+// The early take (task 8): asked to take early, the person steps in and goes for the coming object
+// (leaning in, the closing of the hand timed to meet it): some takes happen before the robot's base
+// trajectory is over. Measured 8 of 30 in `evaluate`.
+TEST(Evaluate, TheEarlyTakeIsSometimesInMotion) {
+  EXPECT_GE(in_motion_trials("task08_early_take.yaml", 100, 112).size(), 2u) << "of 12";
 }
 
 // The base trajectory is fitted to the predicted OTP: receiving reaches end about when the 1.5 s

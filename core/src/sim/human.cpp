@@ -12,7 +12,15 @@ constexpr double kClosestStop = 0.75;         // [m] nobody stands closer to the
 // a robot hand coming this fast is on its way (a reach: up to 0.55 m/s; the readiness motion: 0.35)
 constexpr double kRobotReachSpeed = 0.42;     // [m/s]
 constexpr double kRobotReachDistance = 0.1;   // [m] ... and has come this much closer since the person stood and reached
-constexpr double kLungeDuration = 0.6;        // [s] an early giver's step towards the robot's coming hand
+constexpr double kLungeDuration = 0.6;        // [s] an early person's step towards the robot's coming hand
+// a taker closing in on the object
+constexpr double kPursuitLead = 0.12;         // [s] the hand lags its goal by this (first order): it aims this far ahead
+constexpr double kTakeReach = 0.97;           // [arm lengths] goes for the object within this of the shoulder
+constexpr double kEarlyTakeReach = 1.4;       // [arm lengths] an early taker, leaning in for what the arm lacks
+constexpr double kHandSpeed = 0.8;            // [m/s] the hand's top speed closing in
+constexpr double kEarlyHandSpeed = 1.2;       // [m/s] an early taker's
+constexpr double kGripDistance = 0.035;       // [m] the hand closes on the object within this of it
+constexpr double kAnticipatedGrip = 0.1;      // [m] an early taker starts closing this far off at the most
 
 double min_jerk(double tau) {
   tau = std::clamp(tau, 0.0, 1.0);
@@ -245,6 +253,9 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
   }
   const auto& robot_hand = view.robot_hands[static_cast<std::size_t>(near_hand)];
   const bool robot_holds = view.object_held_by_robot;
+  // where a taker's hand goes for the object: ahead of it by the hand's own lag while the robot
+  // moves it (people intercept a moving object rather than chase it)
+  const Vec3 grip_lead = grip_target + (robot_holds ? Vec3(robot_hand.velocity * kPursuitLead) : Vec3::Zero());
 
   auto begin_reach = [&](Seconds now) {
     truth_.reach_start = now;
@@ -267,12 +278,11 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     body_.root = start_root_ + (stop_root_ - start_root_) * s;
   }
 
-  // ---- as early as possible, in motion: standing a metre off with an arm of 0.6 m, the giver
-  // steps towards the robot as its hand comes (a lunge), to put the object into it on the way and
-  // not where it stops. Only once the robot's reach is on its way (not at the readiness motion,
-  // which the person answers with the own reach), not while still walking in, never closer than
-  // people stop. (A taker does not step: its grip closes only as the robot's hand slows, and the
-  // step brought no take into the motion.)
+  // ---- as early as possible, in motion: standing a metre off with an arm of 0.6 m, the person
+  // steps towards the robot as its hand comes (a lunge), to put the object into it (or take it from
+  // it) on the way and not where it stops. Only once the robot's reach is on its way (not at the
+  // readiness motion, which the person answers with the own reach), not while still walking in,
+  // never closer than people stop.
   const bool reaching_out = truth_.phase == HumanPhase::kReach || truth_.phase == HumanPhase::kTransfer;
   const Vec3 towards_robot = horizontal(view.robot_torso) - horizontal(body_.root);
   double coming = 0.0, hand_gap = 1e9;  // the robot's hands: fastest speed towards the person, nearest one
@@ -282,7 +292,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
   }
   const bool walking = t - walk_start_ < walk_duration_;
   if (!reaching_out || walking) hand_gap_at_reach_ = hand_gap;  // (the own walk brings it closer too)
-  if (giver_ && truth_.style == TransferStyle::kEarly && p_.early_step > 0 && !stepped_ && reaching_out && !walking &&
+  if (truth_.style == TransferStyle::kEarly && p_.early_step > 0 && !stepped_ && reaching_out && !walking &&
       coming >= kRobotReachSpeed && hand_gap < hand_gap_at_reach_ - kRobotReachDistance) {
     const double step = std::min(p_.early_step, towards_robot.norm() - kClosestStop);
     stepped_ = true;
@@ -343,7 +353,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         // the taker homes in on the object once it is within reach
         const double to_shoulder = (grip_target - body_.shoulder[static_cast<std::size_t>(side)]).norm();
         const double w = std::clamp((0.95 * (upper_arm_ + forearm_ + hand_len_) + 0.1 - to_shoulder) / 0.3, 0.0, 1.0);
-        reach_to_ = truth_.planned_otp + w * (grip_target - truth_.planned_otp);
+        reach_to_ = truth_.planned_otp + w * (grip_lead - truth_.planned_otp);
       }
       if (giver_ && grip_ && !robot_holds && truth_.style == TransferStyle::kEarly) {
         // the early giver brings the object to the robot's hand as it comes, once it is within reach
@@ -421,14 +431,17 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
           begin_retract(t);
         }
       } else {
-        // the taker holds the hand out and closes in on the object once it is within reach
+        // the taker holds the hand out and closes in on the object once it is within reach; an early
+        // taker goes for it while it still comes, leaning in (update_body) for what the arm lacks
         const double to_shoulder = (grip_target - body_.shoulder[static_cast<std::size_t>(side)]).norm();
-        const bool reachable = to_shoulder < 0.97 * (upper_arm_ + forearm_ + hand_len_);
+        const double within = truth_.style == TransferStyle::kEarly ? kEarlyTakeReach : kTakeReach;
+        const bool reachable = to_shoulder < within * (upper_arm_ + forearm_ + hand_len_);
         if (!grip_ && robot_holds) reach_to_ = grip_target;  // lean towards the offered object
         if (!grip_) {
-          const Vec3 goal = reachable ? grip_target : truth_.planned_otp;
-          const Vec3 step = (goal - palm_) * std::min(1.0, dt / 0.12);
-          palm_ += step.norm() > 0.8 * dt ? Vec3(step.normalized() * 0.8 * dt) : step;  // at most 0.8 m/s
+          const Vec3 goal = reachable ? grip_lead : truth_.planned_otp;
+          const Vec3 step = (goal - palm_) * std::min(1.0, dt / kPursuitLead);
+          const double top = (truth_.style == TransferStyle::kEarly ? kEarlyHandSpeed : kHandSpeed) * dt;
+          palm_ += step.norm() > top ? Vec3(step.normalized() * top) : step;
         }
         if (!grip_ && !robot_holds && t - phase_start_ > p_.patience) {
           truth_.gave_up_time = t;
@@ -493,12 +506,18 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     const bool reaching = truth_.phase == HumanPhase::kReach || truth_.phase == HumanPhase::kTransfer;
     if (!grip_ && reaching && robot_holds) {
       const double d = (body_.palm[static_cast<std::size_t>(side)] - grip_target).norm();
-      if (d < 0.035) {
+      // an early taker times the closing of the hand to the arrival at the coming object (it will
+      // be within reach of the fingers by the time they close), as people catching something do
+      const double closing_speed = grip_gap_ >= 0 && dt > 0 ? std::max(0.0, (grip_gap_ - d) / dt) : 0.0;
+      grip_gap_ = d;
+      const bool anticipates = truth_.style == TransferStyle::kEarly && d < kAnticipatedGrip &&
+                               d - closing_speed * p_.grasp_time < kGripDistance;
+      if (d < kGripDistance || anticipates) {
         if (!closing_) {
           closing_ = true;
           closing_since_ = t;
         }
-        if (t - closing_since_ >= p_.grasp_time) {
+        if (t - closing_since_ >= p_.grasp_time && d < kGripDistance) {
           grip_ = true;
           grip_since_ = t;
           truth_.contact_time = t;
@@ -512,6 +531,8 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       } else if (closing_ && d > 0.06) {
         closing_ = false;
       }
+    } else {
+      grip_gap_ = -1;
     }
     if (grip_) {
       support_ = robot_holds ? std::min(1.0, (t - grip_since_) / p_.load_transfer_time) : 1.0;

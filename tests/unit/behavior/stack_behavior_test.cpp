@@ -252,7 +252,8 @@ TEST(EmergencyStop, HoldsTheArmAndKeepsTheGrasp) {
     }
     return op;
   };
-  const TaskRun r = run("task02_random_take.yaml", PersonaChoice::kNaive, 2, 30.0, hook);
+  // (seed 4: a taker who pulls once the arm is out; seed 2 is an early taker, taking it in motion)
+  const TaskRun r = run("task02_random_take.yaml", PersonaChoice::kNaive, 4, 30.0, hook);
   SCOPED_TRACE(r.log());
   ASSERT_TRUE(stopped_at.has_value()) << "the robot adapted";
   EXPECT_TRUE(r.visited(HandoverPhase::kAdapt, HandoverPhase::kStopped));

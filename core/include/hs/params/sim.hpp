@@ -191,7 +191,7 @@ struct SimHumanParams {
   double settled_speed = 0.05;        // [m/s] a robot hand creeping slower than this looks stopped to the person,
   double settled_time = 0.7;          // [s]   who after this long brings the object into it or steps in,
   double step_in_after = 1.5;         // [s]   stepping not before this long after the own reach ended
-  double early_step = 0.25;           // [m] an early (in-motion) giver steps this far towards the robot's coming hand
+  double early_step = 0.25;           // [m] an early (in-motion) person steps this far towards the robot's coming hand
   double retract_duration = 0.9;      // [s]
   double mix_naive = 0.5;             // [1] persona weights of a "mix"
   double mix_semi = 0.3;
@@ -256,7 +256,7 @@ struct SimHumanParams {
     v(s.step_in_after, {.name = "step_in_after", .unit = "s", .min = 0, .max = 10,
                         .doc = "the person steps closer not before this long after the own reach ended"});
     v(s.early_step, {.name = "early_step", .unit = "m", .min = 0, .max = 0.6,
-                     .doc = "an in-motion giver steps this far towards the robot once the robot's reach comes (0: stands)"});
+                     .doc = "an in-motion person (giver or taker) steps this far towards the robot once the robot's reach comes (0: stands)"});
     v(s.retract_duration, {.name = "retract_duration", .unit = "s", .min = 0.2, .max = 5, .doc = "hand retraction time"});
     v(s.mix_naive, {.name = "mix_naive", .unit = "1", .min = 0, .max = 1, .doc = "weight of naive persons in a mix"});
     v(s.mix_semi, {.name = "mix_semi", .unit = "1", .min = 0, .max = 1, .doc = "weight of semi-experienced persons in a mix"});

@@ -137,6 +137,7 @@ class SimHuman {
   bool grip_ = false;
   bool closing_ = false;
   Seconds closing_since_ = -1;
+  double grip_gap_ = -1;  ///< palm to grip point at the last step (-1: not reaching)
   double curl_ = 0.0;
   Vec3 reach_from_ = Vec3::Zero(), reach_to_ = Vec3::Zero();
   Vec3 bow_ = Vec3::Zero();
