@@ -108,7 +108,7 @@ sim:
     settled_speed: 0.05  # a robot hand slower than this looks stopped to the person [m/s] range 0..0.5
     settled_time: 0.7  # the person meets a stopped robot hand, or steps in, after it stood this long [s] range 0..5
     step_in_after: 1.5  # the person steps closer not before this long after the own reach ended [s] range 0..10
-    early_step: 0.25  # an in-motion giver steps this far towards the robot once the robot's reach comes (0: stands) [m] range 0..0.6
+    early_step: 0.25  # an in-motion person (giver or taker) steps this far towards the robot once the robot's reach comes (0: stands) [m] range 0..0.6
     retract_duration: 0.9  # hand retraction time [s] range 0.2..5
     mix_naive: 0.5  # weight of naive persons in a mix range 0..1
     mix_semi: 0.3  # weight of semi-experienced persons in a mix range 0..1
@@ -270,7 +270,7 @@ transfer:
     hold_time: 0.2  # the change must last this long [s] range 0..5 (live)
     reference_time: 0.3  # quiet samples after arming that estimate the sensor offset [s] range 0.01..5 (live)
     time_constant: 0.05  # low-pass of the force change and the wrist acceleration [s] range 0.001..1 (live)
-    max_acceleration: 0.6  # the change does not count while the wrist accelerates more than this [m/s^2] range 0.01..20 (live)
+    max_acceleration: 1.5  # the change does not count while the wrist accelerates more than this [m/s^2] range 0.01..20 (live)
   grasp:
     receive_stiffness: 0.5  # finger stiffness when receiving range 0.05..1 (live)
     verify_effort: 0.2  # finger resistance that verifies the grasp [Nm] range 0.001..2 (live)

@@ -135,6 +135,32 @@ TEST(LoadTrigger, TheArmsInertiaIsModelledAndHardAccelerationsWait) {
   EXPECT_FALSE(run(0.3));
 }
 
+// An early taker pulls the object from the hand while the arm still decelerates at the end of its
+// reach (minimum jerk, peak 1.3 m/s^2): the default limit lets the change count while the reach
+// is on (an in-motion handover); the old 0.6 m/s^2 waited until the arm had almost stopped.
+TEST(LoadTrigger, APullWhileTheArmStillMovesCountsBeforeItStops) {
+  const auto reach = [](Seconds t) {
+    const double s = std::clamp((t - 0.5) / 1.5, 0.0, 1.0);  // 0.5 m in 1.5 s from 0.5 s
+    return Vec3(0.3 + 0.5 * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5)), -0.2, 0.8);
+  };
+  const auto pull_at = [&](double max_acceleration) {
+    Wrist wrist;
+    wrist.position = reach;
+    wrist.person = [](Seconds t) { return Vec3(t > 1.4 ? 3.0 : 0.0, 0, 0); };  // a 3 N pull at 60 %
+    LoadTriggerParams p;
+    if (max_acceleration > 0) p.max_acceleration = max_acceleration;
+    LoadTrigger trigger{p};
+    feed(trigger, wrist, -0.1, 0.0);
+    trigger.rearm(kObjectMass);
+    feed(trigger, wrist, 0.0, 3.0);
+    return trigger.triggered_at();
+  };
+  const auto now = pull_at(0.0), before = pull_at(0.6);
+  ASSERT_TRUE(now && before);
+  EXPECT_LT(*now, 1.85) << "while the arm still moves (it stops at 2.0 s)";
+  EXPECT_GT(*before, *now + 0.1);
+}
+
 TEST(LoadTrigger, NothingBeforeTheReferenceNorWhenDisarmed) {
   Wrist wrist;
   // held from the start (the wrist still): the reference takes it in; only a change counts

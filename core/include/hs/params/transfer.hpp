@@ -91,7 +91,7 @@ struct LoadTriggerParams {
   double hold_time = 0.2;          // [s] the change must last this long
   double reference_time = 0.3;     // [s] of quiet samples after arming that estimate the sensor's offset
   double time_constant = 0.05;     // [s] first-order low-pass of the force change and the wrist acceleration
-  double max_acceleration = 0.6;   // [m/s^2] the change does not count while the wrist accelerates more
+  double max_acceleration = 1.5;   // [m/s^2] the change does not count while the wrist accelerates more (a reach: up to ~1.3)
 
   template <class S, class V>
   static void fields(S& s, V& v) {
