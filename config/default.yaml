@@ -200,6 +200,7 @@ prediction:
     presented_time: 0.6  # a hand held out and still this long counts as the onset [s] range 0.05..10 (live)
     onset_moving_rise: 0.1  # hand travel needed for an onset when the hand was never seen at rest [m] range 0..1 (live)
     usable_after: 0.35  # t_s - t_0: the integrated OTP stays static before (eq 8.10) [s] range 0..3 (live)
+    trust_radius: 0.25  # a dynamic OTP further than this from the static one weighs (radius / distance)^2 of eq 8.10's blend (0: the thesis) [m] range 0..2 (live)
     lock_distance: 0.06  # integrated OTP locks to the hand this close to it [m] range 0..0.5 (live)
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)

@@ -487,7 +487,12 @@ class IntegratedPredictor final : public PredictorBase {
       out.stage = OtpStage::kFixed;
       out.integrated_otp = s;
     } else {
-      const double w = std::clamp((t - ts) / std::max(1e-3, tf - ts), 0.0, 1.0);  // eq 8.10
+      double w = std::clamp((t - ts) / std::max(1e-3, tf - ts), 0.0, 1.0);  // eq 8.10
+      // eq 8.8 divides the hand's travel by the profile: early in the reach a wrong end time throws
+      // the dynamic OTP far off. One further from the static OTP than trust_radius weighs less,
+      // by (radius / distance)^2 (a Cauchy-like robust weight; 0: the thesis's linear blend).
+      const double gap = (*out.dynamic_otp - s).norm(), r = p_.trust_radius;
+      if (r > 0 && gap > r) w *= (r / gap) * (r / gap);
       const Vec3 blended = w * *out.dynamic_otp + (1.0 - w) * s;                   // eq 8.9
       out.stage = OtpStage::kBlended;
       out.integrated_otp = blended;

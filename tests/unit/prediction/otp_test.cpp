@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 namespace hs {
 namespace {
 
@@ -132,6 +135,49 @@ TEST(OtpPrediction, StagesGoFixedBlendedLocked) {
     if (o.stage != OtpStage::kNone && (order.empty() || order.back() != o.stage)) order.push_back(o.stage);
   }
   EXPECT_EQ(order, (std::vector<OtpStage>{OtpStage::kFixed, OtpStage::kBlended, OtpStage::kLocked}));
+}
+
+// A reach whose speed peak comes late (the hand dawdles, then hurries): the end-time updates come
+// too early and eq 8.8 throws the dynamic OTP far past the end. Where it is furthest from the static
+// OTP, the trust radius keeps the blend much nearer the static one; both runs end on the hand.
+TEST(OtpPrediction, AWildDynamicOtpWeighsLessInTheBlend) {
+  IdealReach r;
+  const auto travel = [&](double t) {  // a skewed profile: the speed peak at 65 % of the time
+    const double tau = std::clamp((t - r.t0) / r.duration, 0.0, 1.0);
+    return r.a + (r.b - r.a) * min_jerk_profile(std::pow(tau, 1.6));
+  };
+  struct Step {
+    double gap = 0;     // dynamic to static OTP, while blending
+    double pulled = 0;  // integrated to static OTP
+  };
+  const auto run = [&](double radius, double* last) {
+    OtpParams p;
+    p.trust_radius = radius;
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(robot());
+    pred->initiate(0.0);
+    std::vector<Step> steps;
+    for (int k = 0; k <= 90; ++k) {
+      const double t = k / r.rate;
+      const OtpPrediction o = pred->update(t, travel(t));
+      Step s;
+      if (o.stage == OtpStage::kBlended && o.dynamic_otp && o.static_otp && o.integrated_otp)
+        s = {(*o.dynamic_otp - *o.static_otp).norm(), (*o.integrated_otp - *o.static_otp).norm()};
+      steps.push_back(s);
+      if (o.integrated_otp) *last = (*o.integrated_otp - r.b).norm();
+    }
+    return steps;
+  };
+  double last_off = 1e9, last_on = 1e9;
+  const auto off = run(0.0, &last_off), on = run(0.25, &last_on);
+  const auto widest = std::max_element(off.begin(), off.end(), [](const Step& a, const Step& b) { return a.gap < b.gap; });
+  const auto k = static_cast<std::size_t>(widest - off.begin());
+  ASSERT_GT(off[k].gap, 0.5) << "the dynamic OTP does go wild";
+  ASSERT_NEAR(on[k].gap, off[k].gap, 1e-9) << "the observer is the same";
+  EXPECT_GT(off[k].pulled, 0.05) << "and pulls the thesis's blend with it";
+  EXPECT_LT(on[k].pulled, 0.5 * off[k].pulled) << "trusted less, it pulls the blend less";
+  EXPECT_LT(last_off, 0.03);
+  EXPECT_LT(last_on, 0.03);
 }
 
 TEST(OtpPrediction, StaysFiniteWithNoisyJitteryDroppedSamples) {

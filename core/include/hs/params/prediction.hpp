@@ -50,6 +50,7 @@ struct OtpParams {
   double presented_time = 0.6;     // [s] that long
   // integrated OTP (eqs 8.9, 8.10)
   double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
+  double trust_radius = 0.25;      // [m] a dynamic OTP further than this from the static one is blended in less (0: eq 8.10 as is)
   double lock_distance = 0.06;     // [m] once the integrated OTP is this close to the hand, it locks to the hand
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
@@ -109,6 +110,8 @@ struct OtpParams {
                             .doc = "hand travel needed for an onset when the hand was never seen at rest"});
     v(s.usable_after, {.name = "usable_after", .unit = "s", .min = 0, .max = 3, .live = true,
                        .doc = "t_s - t_0: the integrated OTP stays static before (eq 8.10)"});
+    v(s.trust_radius, {.name = "trust_radius", .unit = "m", .min = 0, .max = 2, .live = true,
+                       .doc = "a dynamic OTP further than this from the static one weighs (radius / distance)^2 of eq 8.10's blend (0: the thesis)"});
     v(s.lock_distance, {.name = "lock_distance", .unit = "m", .min = 0, .max = 0.5, .live = true,
                         .doc = "integrated OTP locks to the hand this close to it"});
     v(s.lock_min_tau, {.name = "lock_min_tau", .unit = "1", .min = 0, .max = 2, .live = true,
