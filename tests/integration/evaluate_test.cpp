@@ -132,7 +132,7 @@ std::vector<EvaluationRecord> in_motion_trials(const char* task, std::uint64_t f
 
 // The early give (task 7): a person asked to hand over in motion steps in as the robot's hand
 // comes and pushes the object into it, and the force trigger comes while the base trajectory still
-// runs (the in-motion shortcut) in most trials; every one succeeds. Measured 23 of 30 in `evaluate`.
+// runs (the in-motion shortcut) in most trials; every one succeeds. Measured 21 of 30 in `evaluate`.
 TEST(Evaluate, TheEarlyGiveIsTakenInMotion) {
   const auto moving = in_motion_trials("task07_early_give.yaml", 100, 106);
   EXPECT_GE(moving.size(), 3u) << "of 6";
