@@ -142,7 +142,7 @@ TEST(OtpPrediction, StagesGoFixedBlendedLocked) {
 // OTP, the trust radius keeps the blend much nearer the static one; both runs end on the hand.
 TEST(OtpPrediction, AWildDynamicOtpWeighsLessInTheBlend) {
   IdealReach r;
-  const auto travel = [&](double t) {  // a skewed profile: the speed peak at 65 % of the time
+  const auto travel = [&](double t) {  // a skewed profile: the speed peak at 68 % of the time
     const double tau = std::clamp((t - r.t0) / r.duration, 0.0, 1.0);
     return r.a + (r.b - r.a) * min_jerk_profile(std::pow(tau, 1.6));
   };

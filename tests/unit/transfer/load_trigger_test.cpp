@@ -148,14 +148,14 @@ TEST(LoadTrigger, APullWhileTheArmStillMovesCountsBeforeItStops) {
     wrist.position = reach;
     wrist.person = [](Seconds t) { return Vec3(t > 1.4 ? 3.0 : 0.0, 0, 0); };  // a 3 N pull at 60 %
     LoadTriggerParams p;
-    if (max_acceleration > 0) p.max_acceleration = max_acceleration;
+    p.max_acceleration = max_acceleration;
     LoadTrigger trigger{p};
     feed(trigger, wrist, -0.1, 0.0);
     trigger.rearm(kObjectMass);
     feed(trigger, wrist, 0.0, 3.0);
     return trigger.triggered_at();
   };
-  const auto now = pull_at(0.0), before = pull_at(0.6);
+  const auto now = pull_at(LoadTriggerParams{}.max_acceleration), before = pull_at(0.6);
   ASSERT_TRUE(now && before);
   EXPECT_LT(*now, 1.85) << "while the arm still moves (it stops at 2.0 s)";
   EXPECT_GT(*before, *now + 0.1);
