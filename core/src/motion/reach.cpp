@@ -1,6 +1,7 @@
 #include "hs/motion/reach.hpp"
 
 #include "hs/common/error.hpp"
+#include "hs/common/math.hpp"
 #include "hs/motion/arm_validity.hpp"
 
 #include <algorithm>
@@ -15,16 +16,6 @@ namespace {
 
 // the shares of a fit's shift tried when the full one would collide, largest first
 constexpr double kFitShares[] = {1.0, 0.6, 0.3};
-
-// the minimum-jerk share of normalised time u and its rate
-double mj_share(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-}
-double mj_rate(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return 30.0 * u * u * (1.0 - u) * (1.0 - u);
-}
 
 // waypoint k's time from the BT's start
 std::vector<double> waypoint_times(const BaseTrajectory& bt) {
@@ -46,8 +37,8 @@ FitProfile fit_profile(const BaseTrajectory& bt, std::size_t first) {
   FitProfile f{std::vector<double>(t.size(), 0.0), std::vector<double>(t.size(), 0.0)};
   for (std::size_t k = first; k < t.size(); ++k) {
     const double u = span > 0 ? (t[k] - t0) / span : 1.0;
-    f.share[k] = mj_share(u);
-    f.rate[k] = span > 0 ? mj_rate(u) / span : 0.0;
+    f.share[k] = min_jerk(u);
+    f.rate[k] = span > 0 ? min_jerk_rate(u) / span : 0.0;
   }
   return f;
 }

@@ -22,11 +22,6 @@ constexpr double kEarlyHandSpeed = 1.2;       // [m/s] an early taker's
 constexpr double kGripDistance = 0.035;       // [m] the hand closes on the object within this of it
 constexpr double kAnticipatedGrip = 0.1;      // [m] an early taker starts closing this far off at the most
 
-double min_jerk(double tau) {
-  tau = std::clamp(tau, 0.0, 1.0);
-  return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-}
-
 // Time warp that moves the speed peak `skew` (share of the duration) before half the reach.
 double warp(double tau, double skew) {
   tau = std::clamp(tau, 0.0, 1.0);

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <numbers>
 
 namespace hs {
@@ -20,6 +21,17 @@ inline constexpr double kPi = std::numbers::pi;
 
 constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }
 constexpr double rad_to_deg(double rad) { return rad * 180.0 / kPi; }
+
+/// The minimum-jerk share of the way at normalised time u, s(u) = 10u^3 - 15u^4 + 6u^5, and its
+/// rate ds/du = 30u^2 (1 - u)^2; u is clamped to [0, 1].
+constexpr double min_jerk(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+constexpr double min_jerk_rate(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return 30.0 * u * u * (1.0 - u) * (1.0 - u);
+}
 
 /// URDF / ROS convention: R = Rz(yaw) * Ry(pitch) * Rx(roll).
 Mat3 rpy_to_matrix(double roll, double pitch, double yaw);

@@ -104,8 +104,8 @@ class WalkingVelocity {
   std::deque<std::pair<Seconds, Vec3>> samples_;
 };
 
-/// s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, the minimum-jerk profile (eq 8.3).
-inline double min_jerk_profile(double tau) { return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau)); }
+/// s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, the minimum-jerk profile of eq 8.3 (common/math.hpp).
+inline double min_jerk_profile(double tau) { return min_jerk(tau); }
 
 /// The SceneOtp of a prediction (with the recent dynamic history the renderer shows).
 SceneOtp to_scene(const OtpPrediction& p, const std::deque<Vec3>& dynamic_history);
