@@ -29,7 +29,7 @@ std::string describe(const PhaseTransition& tr) {
 /// regrasp's return).
 struct Attempt {
   Seconds base_entry = 0;
-  std::optional<Seconds> motion_start, close_time, transfer_entry, transfer_end, retreat_end;
+  std::optional<Seconds> motion_start, adapt_entry, close_time, transfer_entry, transfer_end, retreat_end;
   double min_distance = kNan;
   std::string reach_note;
   std::optional<Side> arm;
@@ -128,6 +128,8 @@ EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& par
     for (; seen < transitions.size(); ++seen) {
       const PhaseTransition& tr = transitions[seen];
       if (tr.to == HandoverPhase::kBaseReach && tr.from != HandoverPhase::kTransfer) current = Attempt{tr.t};
+      if (tr.from == HandoverPhase::kBaseReach && tr.to == HandoverPhase::kAdapt && current && !current->adapt_entry)
+        current->adapt_entry = tr.t;
       if (tr.to == HandoverPhase::kTransfer) {
         ++r.transfers;
         if (!r.trigger) {
@@ -206,13 +208,16 @@ EvaluationRecord run_evaluation_trial(const RobotModel& model, const Params& par
   r.persona = std::string(kPersonaNames[static_cast<int>(truth.persona)]);
   r.hand = truth.hand == Side::kRight ? "right" : "left";
   r.style = std::string(kTransferStyleNames[static_cast<int>(truth.style)]);
+  r.person_force = truth.force;
   r.regrasps = behavior.regrasps();
+  if (truth.contact_time >= 0) r.contact_time = truth.contact_time;
   r.logic_triggers = static_cast<int>(session.transfer().logic().triggers().size());
 
   const Attempt* a = transferred ? &*transferred : current ? &*current : nullptr;
   if (a) {
     r.base_reach_entry = a->base_entry;
     r.reach_start = a->motion_start;
+    r.adapt_entry = a->adapt_entry;
     r.transfer_entry = a->transfer_entry;
     r.transfer_end = a->transfer_end;
     r.retreat_end = a->retreat_end;

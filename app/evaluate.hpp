@@ -40,6 +40,7 @@ struct EvaluationRecord {
   std::string persona;       ///< the simulated person's persona (the trial's choice resolved), kPersonaNames
   std::string hand;          ///< the person's active hand: right / left
   std::string style;         ///< the person's transfer style, kTransferStyleNames
+  double person_force = 0;   ///< [N] the push or pull the person means to exert (0: none)
   TrialOutcome outcome = TrialOutcome::kMissed;
   std::string reason;      ///< why this outcome, e.g. "adapt -> retreat: reach_failed (...)"
   std::string reach_note;  ///< the reach's last complaint in the attempt ("rejected: ..."), if any
@@ -65,6 +66,8 @@ struct EvaluationRecord {
   /// simulated times; see docs/evaluation.md.
   std::optional<Seconds> base_reach_entry;  ///< the behaviour entered base_reach
   std::optional<Seconds> reach_start;       ///< the arm began to move: max(base_reach entry, the reach's start)
+  std::optional<Seconds> adapt_entry;       ///< base_reach -> adapt (the adaption took over), if it came
+  std::optional<Seconds> contact_time;      ///< the person's hand took hold of the object (last time; the simulator's truth)
   std::optional<Seconds> close_time;        ///< handover frame within close_distance of the held point (first time)
   std::optional<Seconds> transfer_entry;    ///< the first transition into transfer of the attempt
   std::optional<Seconds> transfer_end;      ///< transfer -> retreat, released / verified

@@ -40,6 +40,8 @@ void expect_same(const EvaluationRecord& a, const EvaluationRecord& b) {
   EXPECT_EQ(a.transfers, b.transfers);
   EXPECT_EQ(a.regrasps, b.regrasps);
   EXPECT_EQ(a.reach_start, b.reach_start);
+  EXPECT_EQ(a.adapt_entry, b.adapt_entry);
+  EXPECT_EQ(a.contact_time, b.contact_time);
   EXPECT_EQ(a.close_time, b.close_time);
   EXPECT_EQ(a.transfer_end, b.transfer_end);
   EXPECT_EQ(a.retreat_end, b.retreat_end);
@@ -73,6 +75,10 @@ TEST(Evaluate, ATrialIsDeterministicAndConsistent) {
   }
   if (r.in_motion) {
     EXPECT_TRUE(r.trigger.has_value());
+  }
+  if (r.adapt_entry) {
+    ASSERT_TRUE(r.base_reach_entry.has_value());
+    EXPECT_LE(*r.base_reach_entry, *r.adapt_entry);
   }
   // the outcome agrees with the object
   switch (r.outcome) {
@@ -145,9 +151,17 @@ TEST(Evaluate, TheEarlyGiveIsTakenInMotion) {
 
 // The early take (task 8): asked to take early, the person steps in and goes for the coming object
 // (leaning in, the closing of the hand timed to meet it): some takes happen before the robot's base
-// trajectory is over. Measured 8 of 30 in `evaluate`.
+// trajectory is over: those that pull hard enough for the force-derivative trigger (the thesis: in
+// motion needs more force). Measured 8 of 30 in `evaluate` (7 of the 11 pulls of 6.3 N or more).
 TEST(Evaluate, TheEarlyTakeIsSometimesInMotion) {
-  EXPECT_GE(in_motion_trials("task08_early_take.yaml", 100, 112).size(), 2u) << "of 12";
+  const auto moving = in_motion_trials("task08_early_take.yaml", 100, 112);
+  EXPECT_GE(moving.size(), 2u) << "of 12";
+  for (const EvaluationRecord& r : moving) {
+    // the person had hold of the object before the trigger, and the adaption never took over
+    ASSERT_TRUE(r.contact_time && r.trigger_time);
+    EXPECT_LE(*r.contact_time, *r.trigger_time);
+    EXPECT_TRUE(!r.adapt_entry || *r.adapt_entry >= *r.trigger_time);
+  }
 }
 
 // The base trajectory is fitted to the predicted OTP: receiving reaches end about when the 1.5 s
