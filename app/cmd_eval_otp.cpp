@@ -56,6 +56,7 @@ struct ReachRecord {
   bool person_gives = false;    ///< the person held the object at the start (else the robot)
   bool reached = false;         ///< the person reached at all
   std::string excluded;         ///< why the reach is not scored ("" when it is)
+  bool gaps = false;            ///< tracked from the start, but the hand was lost in some quarter of the reach
   Seconds t0 = 0, tf = 0;       ///< true start and end of the reach
   Vec3 final_otp = Vec3::Zero();
   ReceiverFrame receiver;
@@ -185,17 +186,25 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
   std::array<int, 4> quarter{};
   for (const Step& s : rec.steps)
     if (s.tau >= 0 && s.tau <= 1) ++quarter[static_cast<std::size_t>(std::min(3, static_cast<int>(s.tau * 4)))];
+  std::string gap;
   for (int q = 0; q < 4; ++q)
-    if (quarter[static_cast<std::size_t>(q)] == 0) rec.excluded = "hand not tracked in quarter " + std::to_string(q + 1) + " of the reach";
-  if (!rec.excluded.empty()) return rec;
+    if (quarter[static_cast<std::size_t>(q)] == 0 && gap.empty())
+      gap = "hand not tracked in quarter " + std::to_string(q + 1) + " of the reach";
   // tracking initialised on the hand: the newest frame at the reach start (or the first after it)
   const Step* first = nullptr;
   for (const Step& s : rec.steps)
     if (s.tau <= 0 || !first) first = &s;
     else break;
-  if (first && first->truth && (first->hand - *first->truth).norm() > kInitTolerance) {
+  if (!first || (first->truth && (first->hand - *first->truth).norm() > kInitTolerance)) {
     rec.excluded = "tracking initialisation failed (the tracker was not on the hand at the reach start)";
     return rec;
+  }
+  // a reach the tracker lost for a while is left out of the main figures, and scored in the
+  // with-gaps ones as the robot lives it: the prediction held while the hand is not seen (the
+  // thesis left out only the recordings whose tracking initialisation failed)
+  if (!gap.empty()) {
+    rec.excluded = gap;
+    rec.gaps = true;
   }
 
   for (int m = 0; m < kMethods; ++m) {
@@ -237,6 +246,31 @@ std::vector<double> finite(const std::vector<double>& v) {
   for (double x : v)
     if (std::isfinite(x)) out.push_back(x);
   return out;
+}
+
+// Box counts and shares and the median error at 50 % of a group of reaches, per method.
+nlohmann::json box_tally(const std::vector<const ReachRecord*>& reaches) {
+  nlohmann::json d;
+  const double n = static_cast<double>(reaches.size());
+  d["reaches"] = reaches.size();
+  for (int m = 0; m < kMethods; ++m) {
+    const auto mi = static_cast<std::size_t>(m);
+    int coarse = 0, fine = 0;
+    std::vector<double> e50;
+    for (const ReachRecord* r : reaches) {
+      coarse += r->coarse[mi];
+      fine += r->fine[mi];
+      e50.push_back(r->error[mi][1]);
+    }
+    const std::string pre = kMethodPrefix[m];
+    d[pre + "coarse_box_count"] = coarse;
+    d[pre + "fine_box_count_at_75"] = fine;
+    d[pre + "coarse_box_fraction"] = n > 0 ? coarse / n : 0.0;
+    d[pre + "fine_box_fraction_at_75"] = n > 0 ? fine / n : 0.0;
+    const auto e = finite(e50);
+    d[pre + "error_m_at_50"] = e.empty() ? std::nan("") : median(e);
+  }
+  return d;
 }
 
 }  // namespace
@@ -298,31 +332,14 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
   summary["robot"] = options.robot == EvalOtpRobot::kStack ? "stack" : "scripted";
   // the person gives (the robot receives: the person's reach is theirs alone) and the person takes
   // (they reach for the object in the robot's hand, which follows the integrated OTP with the stack)
-  for (const bool gives : {true, false}) {
-    nlohmann::json d;
-    int count = 0;
-    std::array<int, kMethods> c{}, f{};
-    std::array<std::vector<double>, kMethods> e50;
-    for (const ReachRecord* r : scored) {
-      if (r->person_gives != gives) continue;
-      ++count;
-      for (std::size_t m = 0; m < kMethods; ++m) {
-        c[m] += r->coarse[m];
-        f[m] += r->fine[m];
-        e50[m].push_back(r->error[m][1]);
-      }
-    }
-    d["reaches"] = count;
-    for (int m = 0; m < kMethods; ++m) {
-      const auto mi = static_cast<std::size_t>(m);
-      const std::string pre = kMethodPrefix[m];
-      d[pre + "coarse_box_count"] = c[mi];
-      d[pre + "fine_box_count_at_75"] = f[mi];
-      const auto e = finite(e50[mi]);
-      d[pre + "error_m_at_50"] = e.empty() ? std::nan("") : median(e);
-    }
-    summary[gives ? "person_gives" : "person_takes"] = d;
-  }
+  std::vector<const ReachRecord*> gives, takes, with_gaps;
+  for (const ReachRecord* r : scored) (r->person_gives ? gives : takes).push_back(r);
+  // every reach whose tracking began on the hand, with the ones the tracker lost for a while
+  for (const auto& r : records)
+    if (r.excluded.empty() || r.gaps) with_gaps.push_back(&r);
+  summary["person_gives"] = box_tally(gives);
+  summary["person_takes"] = box_tally(takes);
+  summary["with_gaps"] = box_tally(with_gaps);
   summary["thesis"] = {{"reaches", 19}, {"coarse_box_fraction", 17.0 / 19}, {"fine_box_fraction_at_75", 11.0 / 19}};
   write_json(args.out / "summary.json", summary);
 
@@ -472,6 +489,13 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
   for (const char* key : {"person_gives", "person_takes"}) {
     const auto& d = summary[key];
     std::printf("  %-13s %3d reaches: coarse %d / %d / %d, fine@75%% %d / %d / %d (integrated / current / constvel)\n", key,
+                d["reaches"].get<int>(), d["coarse_box_count"].get<int>(), d["current_coarse_box_count"].get<int>(),
+                d["constvel_coarse_box_count"].get<int>(), d["fine_box_count_at_75"].get<int>(),
+                d["current_fine_box_count_at_75"].get<int>(), d["constvel_fine_box_count_at_75"].get<int>());
+  }
+  {
+    const auto& d = summary["with_gaps"];
+    std::printf("  with the reaches the tracker lost for a while, %d: coarse %d / %d / %d, fine@75%% %d / %d / %d\n",
                 d["reaches"].get<int>(), d["coarse_box_count"].get<int>(), d["current_coarse_box_count"].get<int>(),
                 d["constvel_coarse_box_count"].get<int>(), d["fine_box_count_at_75"].get<int>(),
                 d["current_fine_box_count_at_75"].get<int>(), d["constvel_fine_box_count_at_75"].get<int>());

@@ -372,6 +372,13 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
   EXPECT_NE(read_file(out + "/steps.csv").find("trial,t,tau,onset,t_end,stage,true_x"), std::string::npos);
   EXPECT_NE(summary.find("\"robot\": \"stack\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"person_gives\""), std::string::npos) << summary;
+  {
+    // the with-gaps figures add the reaches the tracker lost for a while to the scored ones
+    const auto j = nlohmann::json::parse(summary);
+    ASSERT_TRUE(j.contains("with_gaps")) << summary;
+    EXPECT_GE(j["with_gaps"]["reaches"].get<int>(), j["reaches"].get<int>());
+    EXPECT_GE(j["with_gaps"]["coarse_box_count"].get<int>(), j["coarse_box_count"].get<int>());
+  }
   // the predictor alone, with the scripted arm
   const Outcome scripted = run("eval-otp --tasks 3 --persona naive --trials 1 --robot scripted --out " + out);
   ASSERT_EQ(scripted.status, 0) << scripted.output;
