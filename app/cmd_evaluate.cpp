@@ -219,11 +219,10 @@ int evaluate(const Context& ctx, const EvalArgs& args, int threads, const std::f
   {
     std::ofstream f(args.out / "trials.csv");
     if (!f) throw InputError({(args.out / "trials.csv").string()}, "cannot write");
-    f << "trial,task,name,persona_choice,persona,hand,style,person_force_n,seed,robot_gives,outcome,reason,reach_note,end,end_time,"
-         "final_phase,final_holder,drop_time,arm,trigger,trigger_time,final_trigger,transfers,logic_triggers,in_motion,"
-         "regrasps,"
-         "base_reach_entry,reach_start,adapt_entry,contact_time,close_time,transfer_entry,transfer_end,retreat_end,reach_end_by,"
-         "min_palm_distance_m,reach_s,transfer_s,retreat_s\n";
+    f << "trial,task,name,persona_choice,persona,hand,style,person_force_n,seed,robot_gives,outcome,reason,"
+         "reach_note,end,end_time,final_phase,final_holder,drop_time,arm,trigger,trigger_time,final_trigger,transfers,"
+         "logic_triggers,in_motion,regrasps,base_reach_entry,reach_start,adapt_entry,contact_time,close_time,"
+         "transfer_entry,transfer_end,retreat_end,reach_end_by,min_palm_distance_m,reach_s,transfer_s,retreat_s\n";
     for (std::size_t k = 0; k < records.size(); ++k) {
       const EvaluationRecord& r = records[k];
       const auto dur = [&](double v) { return std::isfinite(v) ? fmt(v, 3) : std::string(); };
@@ -236,7 +235,8 @@ int evaluate(const Context& ctx, const EvalArgs& args, int threads, const std::f
         << (r.trigger ? std::string(to_string(*r.trigger)) : std::string()) << ',' << opt(r.trigger_time) << ','
         << (r.final_trigger ? std::string(to_string(*r.final_trigger)) : std::string()) << ',' << r.transfers << ','
         << r.logic_triggers << ',' << (r.in_motion ? 1 : 0) << ',' << r.regrasps << ',' << opt(r.base_reach_entry)
-        << ',' << opt(r.reach_start) << ',' << opt(r.adapt_entry) << ',' << opt(r.contact_time) << ',' << opt(r.close_time) << ',' << opt(r.transfer_entry) << ','
+        << ',' << opt(r.reach_start) << ',' << opt(r.adapt_entry) << ',' << opt(r.contact_time) << ','
+        << opt(r.close_time) << ',' << opt(r.transfer_entry) << ','
         << opt(r.transfer_end) << ',' << opt(r.retreat_end) << ','
         << (r.reach_end() ? (r.reach_end_by_palm ? "palm" : "transfer") : "") << ','
         << (std::isfinite(r.min_palm_distance) ? fmt(r.min_palm_distance, 4) : std::string()) << ',' << dur(r.reach_s())

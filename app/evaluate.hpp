@@ -67,7 +67,7 @@ struct EvaluationRecord {
   std::optional<Seconds> base_reach_entry;  ///< the behaviour entered base_reach
   std::optional<Seconds> reach_start;       ///< the arm began to move: max(base_reach entry, the reach's start)
   std::optional<Seconds> adapt_entry;       ///< base_reach -> adapt (the adaption took over), if it came
-  std::optional<Seconds> contact_time;      ///< the person's hand took hold of the object (last time; the simulator's truth)
+  std::optional<Seconds> contact_time;      ///< the person's hand took hold of the object (last time; simulated truth)
   std::optional<Seconds> close_time;        ///< handover frame within close_distance of the held point (first time)
   std::optional<Seconds> transfer_entry;    ///< the first transition into transfer of the attempt
   std::optional<Seconds> transfer_end;      ///< transfer -> retreat, released / verified
