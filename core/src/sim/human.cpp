@@ -347,7 +347,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       if (!giver_ && !grip_) {
         // the taker homes in on the object once it is within reach
         const double to_shoulder = (grip_target - body_.shoulder[static_cast<std::size_t>(side)]).norm();
-        const double w = std::clamp((0.95 * (upper_arm_ + forearm_ + hand_len_) + 0.1 - to_shoulder) / 0.3, 0.0, 1.0);
+        const double w = std::clamp((0.95 * arm + 0.1 - to_shoulder) / 0.3, 0.0, 1.0);
         reach_to_ = truth_.planned_otp + w * (grip_lead - truth_.planned_otp);
       }
       if (giver_ && grip_ && !robot_holds && truth_.style == TransferStyle::kEarly) {
@@ -430,7 +430,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         // taker goes for it while it still comes, leaning in (update_body) for what the arm lacks
         const double to_shoulder = (grip_target - body_.shoulder[static_cast<std::size_t>(side)]).norm();
         const double within = truth_.style == TransferStyle::kEarly ? kEarlyTakeReach : kTakeReach;
-        const bool reachable = to_shoulder < within * (upper_arm_ + forearm_ + hand_len_);
+        const bool reachable = to_shoulder < within * arm;
         if (!grip_ && robot_holds) reach_to_ = grip_target;  // lean towards the offered object
         if (!grip_) {
           const Vec3 goal = reachable ? grip_lead : truth_.planned_otp;

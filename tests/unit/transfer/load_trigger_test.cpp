@@ -1,5 +1,6 @@
 // The load trigger on a synthetic wrist: a sensor with an offset and noise, turning and moving as
 // an arm does, carrying hand and object; a person takes some of the weight, pulls, or only bumps.
+#include "hs/common/math.hpp"
 #include "hs/common/rng.hpp"
 #include "hs/transfer/load_trigger.hpp"
 
@@ -13,6 +14,9 @@ namespace {
 
 constexpr double kObjectMass = 0.2;
 const Vec3 kGravity(0.0, 0.0, -9.81);
+
+// A reach: 0.5 m in 1.5 s, minimum jerk (peak acceleration 1.3 m/s^2), from 0.5 s.
+Vec3 reach_position(Seconds t) { return Vec3(0.3 + 0.5 * min_jerk((t - 0.5) / 1.5), -0.2, 0.8); }
 
 // The wrist: its pose over time (position, orientation), what a person does to the object, and
 // the sensor's own offset and noise. Fed like the stack: F/T at 1 kHz, joint states at 100 Hz.
@@ -105,12 +109,8 @@ TEST(LoadTrigger, ABumpShorterThanTheHoldTimeDoesNot) {
 }
 
 TEST(LoadTrigger, TheArmsInertiaIsModelledAndHardAccelerationsWait) {
-  // a reach: 0.5 m in 1.5 s, minimum jerk (peak acceleration 1.3 m/s^2), from 0.5 s
   Wrist wrist;
-  wrist.position = [](Seconds t) {
-    const double s = std::clamp((t - 0.5) / 1.5, 0.0, 1.0);
-    return Vec3(0.3 + 0.5 * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5)), -0.2, 0.8);
-  };
+  wrist.position = reach_position;
   LoadTrigger trigger = armed(wrist);
   const double largest = feed(trigger, wrist, 0.0, 3.0);
   EXPECT_FALSE(trigger.triggered_at());
@@ -139,13 +139,9 @@ TEST(LoadTrigger, TheArmsInertiaIsModelledAndHardAccelerationsWait) {
 // reach (minimum jerk, peak 1.3 m/s^2): the default limit lets the change count while the reach
 // is on (an in-motion handover); the old 0.6 m/s^2 waited until the arm had almost stopped.
 TEST(LoadTrigger, APullWhileTheArmStillMovesCountsBeforeItStops) {
-  const auto reach = [](Seconds t) {
-    const double s = std::clamp((t - 0.5) / 1.5, 0.0, 1.0);  // 0.5 m in 1.5 s from 0.5 s
-    return Vec3(0.3 + 0.5 * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5)), -0.2, 0.8);
-  };
   const auto pull_at = [&](double max_acceleration) {
     Wrist wrist;
-    wrist.position = reach;
+    wrist.position = reach_position;
     wrist.person = [](Seconds t) { return Vec3(t > 1.4 ? 3.0 : 0.0, 0, 0); };  // a 3 N pull at 60 %
     LoadTriggerParams p;
     p.max_acceleration = max_acceleration;
