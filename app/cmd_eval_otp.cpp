@@ -59,6 +59,9 @@ struct ReachRecord {
   bool gaps = false;            ///< tracked from the start, but the hand was lost in some quarter of the reach
   Seconds t0 = 0, tf = 0;       ///< true start and end of the reach
   Vec3 final_otp = Vec3::Zero();
+  double stop_distance = 0;           ///< the person's chosen interpersonal distance (simulated truth)
+  Vec3 planned_otp = Vec3::Zero();    ///< where the person meant the palm to end, as it stood at the end
+  TransferStyle style = TransferStyle::kHold;
   ReceiverFrame receiver;
   std::optional<Seconds> onset, predicted_end;  ///< detected by the integrated predictor
   std::vector<Step> steps;
@@ -159,6 +162,9 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
   }
   rec.receiver = session ? session->prediction().receiver() : predictors[0]->receiver();
   const HumanTruth& truth = world.human().truth();
+  rec.stop_distance = truth.stop_distance;
+  rec.planned_otp = truth.planned_otp;
+  rec.style = truth.style;
   if (truth.reach_start < 0 || truth.reach_end < 0) {
     rec.excluded = "no complete reach";
     return rec;
@@ -332,13 +338,19 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
   summary["robot"] = options.robot == EvalOtpRobot::kStack ? "stack" : "scripted";
   // the person gives (the robot receives: the person's reach is theirs alone) and the person takes
   // (they reach for the object in the robot's hand, which follows the integrated OTP with the stack)
-  std::vector<const ReachRecord*> gives, takes, with_gaps;
+  std::vector<const ReachRecord*> gives, takes, own_point, with_gaps;
   for (const ReachRecord* r : scored) (r->person_gives ? gives : takes).push_back(r);
+  // the persons who hand over where they chose to (the thesis's recordings: people reaching to a
+  // robot that stood still), not in motion into the robot's coming hand (tasks 7 and 8, and a
+  // persona's early share), whose OTP is where the hands happen to meet
+  for (const ReachRecord* r : scored)
+    if (r->style != TransferStyle::kEarly) own_point.push_back(r);
   // every reach whose tracking began on the hand, with the ones the tracker lost for a while
   for (const auto& r : records)
     if (r.excluded.empty() || r.gaps) with_gaps.push_back(&r);
   summary["person_gives"] = box_tally(gives);
   summary["person_takes"] = box_tally(takes);
+  summary["own_point"] = box_tally(own_point);
   summary["with_gaps"] = box_tally(with_gaps);
   summary["thesis"] = {{"reaches", 19}, {"coarse_box_fraction", 17.0 / 19}, {"fine_box_fraction_at_75", 11.0 / 19}};
   write_json(args.out / "summary.json", summary);
@@ -349,7 +361,7 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
     for (int m = 0; m < kMethods; ++m)
       f << ',' << kMethodPrefix[m] << "coarse," << kMethodPrefix[m] << "fine75," << kMethodPrefix[m] << "err25,"
         << kMethodPrefix[m] << "err50," << kMethodPrefix[m] << "err75";
-    f << '\n';
+    f << ",person_gives,style,stop_distance,planned_x,planned_y,planned_z\n";
     for (std::size_t i = 0; i < records.size(); ++i) {
       const auto& r = records[i];
       f << i << ',' << r.trial.scenario.task << ',' << r.trial.scenario.name << ','
@@ -362,7 +374,8 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
         f << ',' << r.coarse[mi] << ',' << r.fine[mi];
         for (int k = 0; k < 3; ++k) f << ',' << r.error[mi][static_cast<std::size_t>(k)];
       }
-      f << '\n';
+      f << ',' << r.person_gives << ',' << kTransferStyleNames[static_cast<int>(r.style)] << ',' << r.stop_distance
+        << ',' << r.planned_otp.x() << ',' << r.planned_otp.y() << ',' << r.planned_otp.z() << '\n';
     }
   }
 
@@ -486,7 +499,7 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
                 scored.size(), fine[static_cast<std::size_t>(m)], scored.size(), summary[pre + "error_m_at_25"].get<double>(),
                 summary[pre + "error_m_at_50"].get<double>(), summary[pre + "error_m_at_75"].get<double>());
   }
-  for (const char* key : {"person_gives", "person_takes"}) {
+  for (const char* key : {"person_gives", "person_takes", "own_point"}) {
     const auto& d = summary[key];
     std::printf("  %-13s %3d reaches: coarse %d / %d / %d, fine@75%% %d / %d / %d (integrated / current / constvel)\n", key,
                 d["reaches"].get<int>(), d["coarse_box_count"].get<int>(), d["current_coarse_box_count"].get<int>(),

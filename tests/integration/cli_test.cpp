@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -378,6 +381,38 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
     ASSERT_TRUE(j.contains("with_gaps")) << summary;
     EXPECT_GE(j["with_gaps"]["reaches"].get<int>(), j["reaches"].get<int>());
     EXPECT_GE(j["with_gaps"]["coarse_box_count"].get<int>(), j["coarse_box_count"].get<int>());
+    // those who hand over at a point of their own choosing are a part of the scored reaches
+    ASSERT_TRUE(j.contains("own_point")) << summary;
+    EXPECT_LE(j["own_point"]["reaches"].get<int>(), j["reaches"].get<int>());
+  }
+  {
+    // reaches.csv ends with the person's truth; in task 3 the person gives, at a distance they chose
+    std::istringstream csv(read_file(out + "/reaches.csv"));
+    std::string header, line;
+    std::getline(csv, header);
+    ASSERT_NE(header.find(",person_gives,style,stop_distance,planned_x,planned_y,planned_z"), std::string::npos) << header;
+    const auto fields = [](const std::string& l) {
+      std::vector<std::string> f;
+      std::string cell;
+      bool quoted = false;
+      for (char ch : l) {
+        if (ch == '"') quoted = !quoted;
+        else if (ch == ',' && !quoted) f.push_back(std::exchange(cell, {}));
+        else cell += ch;
+      }
+      f.push_back(cell);
+      return f;
+    };
+    const std::size_t columns = fields(header).size();
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      const auto f = fields(line);
+      ASSERT_EQ(f.size(), columns) << line;
+      EXPECT_EQ(f[columns - 6], "1") << line;
+      EXPECT_GT(std::stod(f[columns - 4]), 0.7) << line;  // stop distance
+      ++rows;
+    }
+    EXPECT_EQ(rows, 2);
   }
   // the predictor alone, with the scripted arm
   const Outcome scripted = run("eval-otp --tasks 3 --persona naive --trials 1 --robot scripted --out " + out);
