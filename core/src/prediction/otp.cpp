@@ -605,7 +605,10 @@ Vec3 static_otp(const ReceiverFrame& r, const Vec3& hand, const Vec3& wrist, con
   const auto distance = [&](const Vec3& x) { return (x - r.origin).dot(f); };
   const auto offset = [&](const Vec3& x) { return (x - r.origin).dot(l); };
   const double height = p.wrist_weight * wrist.z() + p.torso_weight * torso.z();  // eq 8.2
-  const double dist = p.distance_factor * distance(p.distance_from == OtpDistanceFrom::kHand ? hand : torso);
+  // people hand over outside the partner's intimate space (Hall: 0.46 m): one who stands close
+  // holds the object nearer the own body rather than at the midpoint
+  const double dist =
+      std::max(p.min_distance, p.distance_factor * distance(p.distance_from == OtpDistanceFrom::kHand ? hand : torso));
   const double off = offset(hand) + (offset(torso) - offset(wrist)) + p.lateral_share * (offset(wrist) - offset(torso));
   Vec3 out = r.origin + f * dist + l * off;
   out.z() = height;

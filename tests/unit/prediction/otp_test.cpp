@@ -38,6 +38,7 @@ TEST(OtpPrediction, StaticOtpFollowsEquation82) {
   p.torso_weight = 0.35;
   p.distance_factor = 0.4;
   p.lateral_share = 0.0;
+  p.min_distance = 0.0;
   const Vec3 hand(1.6, 0.2, 0.9), wrist(1.62, 0.22, 0.95), torso(1.75, 0.05, 1.25);
   const Vec3 s = static_otp(r, hand, wrist, torso, p);
   EXPECT_NEAR(s.z(), 0.65 * 0.95 + 0.35 * 1.25, 1e-12);
@@ -54,6 +55,26 @@ TEST(OtpPrediction, StaticOtpFollowsEquation82) {
   p.distance_from = OtpDistanceFrom::kHand;
   const Vec3 s2 = static_otp(turned, h2, w2, t2, p);
   EXPECT_NEAR((s2 - turned.origin).dot(turned.forward()), 0.4 * 1.16, 1e-12);
+}
+
+TEST(OtpPrediction, AStaticOtpStaysOutsideTheReceiversIntimateSpace) {
+  const ReceiverFrame r = robot();
+  OtpParams p;
+  p.distance_factor = 0.44;
+  p.min_distance = 0.5;
+  const Vec3 wrist(1.5, 0.2, 1.0);
+  // far enough away: the share of the torso's distance
+  const Vec3 far_torso(0.44 + 1.4, 0.05, 1.25);
+  EXPECT_NEAR(static_otp(r, Vec3(1.6, 0.2, 0.9), wrist, far_torso, p).x() - 0.44, 0.44 * 1.4, 1e-12);
+  // standing close (0.9 m): not at 0.40 m from the receiver but at its limit; sideways and height unchanged
+  const Vec3 close_torso(0.44 + 0.9, 0.05, 1.25);
+  const Vec3 s = static_otp(r, Vec3(1.2, 0.2, 0.9), wrist, close_torso, p);
+  EXPECT_NEAR(s.x() - 0.44, 0.5, 1e-12);
+  p.min_distance = 0.0;
+  const Vec3 thesis = static_otp(r, Vec3(1.2, 0.2, 0.9), wrist, close_torso, p);
+  EXPECT_NEAR(thesis.x() - 0.44, 0.44 * 0.9, 1e-12);
+  EXPECT_NEAR(thesis.y(), s.y(), 1e-12);
+  EXPECT_NEAR(thesis.z(), s.z(), 1e-12);
 }
 
 TEST(OtpPrediction, RecoversTheEndPointOfAnIdealReachWithinAMillimetre) {

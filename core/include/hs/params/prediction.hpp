@@ -19,9 +19,10 @@ struct OtpParams {
   // static OTP (eq 8.2)
   double wrist_weight = 0.0;       // [1] height = wrist_weight * wrist height + torso_weight * torso height
   double torso_weight = 0.8;       // [1] (the thesis: 0.65 and 0.35)
-  double distance_factor = 0.5;    // [1] distance = f * hand (or torso) distance from the robot
+  double distance_factor = 0.44;   // [1] distance = f * hand (or torso) distance from the robot
   OtpDistanceFrom distance_from = OtpDistanceFrom::kTorso;
   double lateral_share = 0.5;      // [1] offset moved this share of the wrist's side offset from the torso (0: eq 8.2)
+  double min_distance = 0.5;       // [m] nor closer to the receiver than this: outside its intimate space (0: eq 8.2)
   // dynamic OTP (eqs 8.3-8.8)
   double default_duration = 1.24;  // [s] reach duration until the end-time updates
   double min_tau = 0.12;           // [1] no dynamic prediction before this share of the reach
@@ -50,7 +51,7 @@ struct OtpParams {
   double presented_time = 0.6;     // [s] that long
   // integrated OTP (eqs 8.9, 8.10)
   double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
-  double trust_radius = 0.25;      // [m] a dynamic OTP further than this from the static one is blended in less (0: eq 8.10 as is)
+  double trust_radius = 0.2;       // [m] a dynamic OTP further than this from the static one is blended in less (0: eq 8.10 as is)
   double lock_distance = 0.06;     // [m] once the integrated OTP is this close to the hand, it locks to the hand
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
@@ -70,6 +71,8 @@ struct OtpParams {
                         .choices = kOtpDistanceFromNames});
     v(s.lateral_share, {.name = "lateral_share", .unit = "1", .min = 0, .max = 1, .live = true,
                         .doc = "static OTP offset: share of the wrist's offset from the torso kept (0: eq 8.2)"});
+    v(s.min_distance, {.name = "min_distance", .unit = "m", .min = 0, .max = 1.5, .live = true,
+                       .doc = "static OTP distance: never closer to the receiver than this (0: eq 8.2)"});
     v(s.default_duration, {.name = "default_duration", .unit = "s", .min = 0.2, .max = 5, .live = true,
                            .doc = "reach duration before the end-time updates"});
     v(s.min_tau, {.name = "min_tau", .unit = "1", .min = 0.01, .max = 0.9, .live = true,
