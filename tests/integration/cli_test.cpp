@@ -390,7 +390,8 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
     std::istringstream csv(read_file(out + "/reaches.csv"));
     std::string header, line;
     std::getline(csv, header);
-    ASSERT_NE(header.find(",person_gives,style,stop_distance,planned_x,planned_y,planned_z"), std::string::npos) << header;
+    const std::string truth = ",person_gives,style,stop_distance,planned_x,planned_y,planned_z";
+    ASSERT_NE(header.find(truth), std::string::npos) << header;
     const auto fields = [](const std::string& l) {
       std::vector<std::string> f;
       std::string cell;

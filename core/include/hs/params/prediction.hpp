@@ -51,7 +51,7 @@ struct OtpParams {
   double presented_time = 0.6;     // [s] that long
   // integrated OTP (eqs 8.9, 8.10)
   double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
-  double trust_radius = 0.2;       // [m] a dynamic OTP further than this from the static one is blended in less (0: eq 8.10 as is)
+  double trust_radius = 0.2;       // [m] a dynamic OTP further than this from the static one weighs less (0: eq 8.10)
   double lock_distance = 0.06;     // [m] once the integrated OTP is this close to the hand, it locks to the hand
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
