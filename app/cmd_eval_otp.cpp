@@ -338,13 +338,14 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
   summary["robot"] = options.robot == EvalOtpRobot::kStack ? "stack" : "scripted";
   // the person gives (the robot receives: the person's reach is theirs alone) and the person takes
   // (they reach for the object in the robot's hand, which follows the integrated OTP with the stack)
+  // own_point: the persons who hand over where they chose to (the thesis's recordings: people
+  // reaching to a robot that stood still), not in motion into the robot's coming hand (tasks 7 and
+  // 8, and a persona's early share), whose OTP is where the hands happen to meet
   std::vector<const ReachRecord*> gives, takes, own_point, with_gaps;
-  for (const ReachRecord* r : scored) (r->person_gives ? gives : takes).push_back(r);
-  // the persons who hand over where they chose to (the thesis's recordings: people reaching to a
-  // robot that stood still), not in motion into the robot's coming hand (tasks 7 and 8, and a
-  // persona's early share), whose OTP is where the hands happen to meet
-  for (const ReachRecord* r : scored)
+  for (const ReachRecord* r : scored) {
+    (r->person_gives ? gives : takes).push_back(r);
     if (r->style != TransferStyle::kEarly) own_point.push_back(r);
+  }
   // every reach whose tracking began on the hand, with the ones the tracker lost for a while
   for (const auto& r : records)
     if (r.excluded.empty() || r.gaps) with_gaps.push_back(&r);
