@@ -161,6 +161,7 @@ perception:
     catchup_speed: 1.7  # queued frames processed per new frame while catching up range 1..100 (live)
     max_queue: 3  # depth frames kept while waiting for keypoints [s] range 0.1..30
     max_arm_reach: 0.85  # a track farther than this from its shoulder keypoint is rejected (slides onto the legs) [m] range 0.3..3 (live)
+    arm_margin: 0.05  # nor one this much farther than the person's own arm: shoulder-elbow-wrist-hand from the keypoints, the median of the last 21 detections [m] range 0..1 (live)
     shoulder_max_age: 1.5  # shoulder keypoints older than this are not used for the arm-reach test [s] range 0..10 (live)
     drift_threshold: 0.12  # keypoints this far from the track at their capture time count as drift [m] range 0.02..2 (live)
     drift_detections: 2  # drifting detections in a row that restart the track from the keypoints range 1..100 (live)

@@ -72,8 +72,20 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
   const auto& torso = d[Keypoint::kTorso];
   if (torso.confidence > 0 && torso.position.z() > 0) person_ = camera_pose * torso.position;
   for (int k = 0; k < 2; ++k) {
-    const auto& sh = d[k == 0 ? Keypoint::kRightShoulder : Keypoint::kLeftShoulder];
+    const bool right = k == 0;
+    const auto& sh = d[right ? Keypoint::kRightShoulder : Keypoint::kLeftShoulder];
     if (sh.confidence > 0 && sh.position.z() > 0) shoulder_[static_cast<std::size_t>(k)] = {d.stamp, camera_pose * sh.position};
+    // the arm along its segments, whatever its bend (a rigid transform keeps lengths: camera frame)
+    const auto& el = d[right ? Keypoint::kRightElbow : Keypoint::kLeftElbow];
+    const auto& wr = d[right ? Keypoint::kRightWrist : Keypoint::kLeftWrist];
+    const auto& hd = d[right ? Keypoint::kRightHand : Keypoint::kLeftHand];
+    const auto seen = [](const SkeletonDetection::Point& q) { return q.confidence > 0 && q.position.z() > 0; };
+    if (seen(sh) && seen(el) && seen(wr) && seen(hd)) {
+      auto& lengths = arm_lengths_[static_cast<std::size_t>(k)];
+      lengths.push_back((el.position - sh.position).norm() + (wr.position - el.position).norm() +
+                        (hd.position - wr.position).norm());
+      while (lengths.size() > kArmSamples) lengths.pop_front();
+    }
   }
   const bool waiting = result_.state == TrackState::kInitializing;
   const bool lost = result_.state == TrackState::kLost || result_.state == TrackState::kRecovering;
@@ -182,7 +194,17 @@ bool HandTracker::within_arm_reach(const Vec3& position, Seconds stamp) const {
   const HandTrackerParams& p = params_.perception.tracker;
   const auto& sh = shoulder_[static_cast<std::size_t>(result_.hand)];
   if (!sh || std::abs(stamp - sh->first) > p.shoulder_max_age) return true;  // nothing to test against
-  return (position - sh->second).norm() <= p.max_arm_reach;
+  double reach = p.max_arm_reach;
+  if (const auto arm = arm_length(result_.hand)) reach = std::min(reach, *arm + p.arm_margin);
+  return (position - sh->second).norm() <= reach;
+}
+
+std::optional<double> HandTracker::arm_length(Side side) const {
+  const auto& lengths = arm_lengths_[static_cast<std::size_t>(side)];
+  std::vector<double> v(lengths.begin(), lengths.end());
+  if (v.size() < 5) return std::nullopt;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
 }
 
 void HandTracker::add_cloud(const CloudPtr& cloud, Seconds now) {

@@ -277,5 +277,55 @@ TEST(HandTracker, BadCloudsDoNotCrash) {
   SUCCEED();
 }
 
+// A hand moving away from its shoulder, with keypoints that measured the person's arm (shoulder,
+// elbow, wrist, hand) as `arm` long beforehand: the farthest the track got from the shoulder.
+double farthest_from_shoulder(double arm, bool* followed) {
+  Rig rig;
+  const Vec3 shoulder(1.72, 0.2, 1.42), a(1.45, 0.18, 0.85), b(0.95, 0.02, 1.05);
+  const Iso3 cam_inv = rig.robot.camera.inverse();
+  const auto keypoints = [&](Seconds stamp, bool with_arm, std::optional<Vec3> hand) {
+    SkeletonDetection d;
+    d.stamp = d.arrival = stamp;
+    const auto put = [&](Keypoint k, const Vec3& p) {
+      d[k].position = cam_inv * p;
+      d[k].confidence = 0.9f;
+    };
+    put(Keypoint::kRightShoulder, shoulder);
+    if (with_arm) {  // a hanging arm: 0.45 of it to the elbow, 0.42 on to the wrist, the rest the hand
+      put(Keypoint::kRightElbow, shoulder - Vec3(0, 0, 0.45 * arm));
+      put(Keypoint::kRightWrist, shoulder - Vec3(0, 0, 0.87 * arm));
+      put(Keypoint::kRightHand, shoulder - Vec3(0, 0, arm));
+    }
+    if (hand) put(Keypoint::kRightHand, *hand);
+    return d;
+  };
+  for (int k = 0; k < 7; ++k)
+    rig.tracker.add_keypoints(keypoints(-0.5 + 0.05 * k, true, std::nullopt), rig.robot.camera);
+  rig.tracker.start(0.0);
+  rig.tracker.add_keypoints(keypoints(0.0, false, a), rig.robot.camera);
+  double farthest = 0.0;
+  for (int k = 0; k <= 45; ++k) {
+    rig.t = k / 30.0;
+    if (k % 3 == 0) rig.tracker.add_keypoints(keypoints(rig.t, false, std::nullopt), rig.robot.camera);
+    const Vec3 palm = min_jerk(a, b, rig.t / 1.5);
+    std::vector<RayPrimitive> prims;
+    add_hand(prims, palm, shoulder + (palm - shoulder) * 0.5 - Vec3(0, 0, 0.12));
+    rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
+    if (rig.tracker.result().state == TrackState::kTracking)
+      farthest = std::max(farthest, (rig.tracker.result().position - shoulder).norm());
+  }
+  *followed = (rig.tracker.result().position - min_jerk(a, b, 1.0)).norm() < 0.06;
+  return farthest;
+}
+
+TEST(HandTracker, AnEstimateBeyondThePersonsOwnArmIsNotTheHand) {
+  // the path starts 0.63 m from the shoulder and ends 0.87 m from it
+  bool followed = false;
+  const double margin = Params{}.perception.tracker.arm_margin;
+  EXPECT_LE(farthest_from_shoulder(0.66, &followed), 0.66 + margin + 1e-6) << "held at the measured arm";
+  EXPECT_FALSE(followed);
+  EXPECT_GT(farthest_from_shoulder(0.85, &followed), 0.8) << "a long arm is followed out (up to max_arm_reach)";
+}
+
 }  // namespace
 }  // namespace hs

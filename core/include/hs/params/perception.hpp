@@ -58,6 +58,7 @@ struct HandTrackerParams {
   double catchup_speed = 1.7;      // [1] queued frames processed per new frame while catching up
   double max_queue = 3.0;          // [s] depth frames kept while waiting for the keypoints
   double max_arm_reach = 0.85;     // [m] a hand farther than this from its shoulder keypoint is not the hand
+  double arm_margin = 0.05;        // [m] nor one this much farther than the person's arm (from the keypoints)
   double shoulder_max_age = 1.5;   // [s] shoulder keypoints older than this are not used for that test
   double drift_threshold = 0.12;   // [m] keypoints this far from where the track was at their capture: drift
   int drift_detections = 2;        // that many detections in a row restart the track from the keypoints
@@ -99,6 +100,9 @@ struct HandTrackerParams {
     v(s.max_queue, {.name = "max_queue", .unit = "s", .min = 0.1, .max = 30, .doc = "depth frames kept while waiting for keypoints"});
     v(s.max_arm_reach, {.name = "max_arm_reach", .unit = "m", .min = 0.3, .max = 3, .live = true,
                         .doc = "a track farther than this from its shoulder keypoint is rejected (slides onto the legs)"});
+    v(s.arm_margin, {.name = "arm_margin", .unit = "m", .min = 0, .max = 1, .live = true,
+                     .doc = "nor one this much farther than the person's own arm: shoulder-elbow-wrist-hand "
+                             "from the keypoints, the median of the last 21 detections"});
     v(s.shoulder_max_age, {.name = "shoulder_max_age", .unit = "s", .min = 0, .max = 10, .live = true,
                            .doc = "shoulder keypoints older than this are not used for the arm-reach test"});
     v(s.drift_threshold, {.name = "drift_threshold", .unit = "m", .min = 0.02, .max = 2, .live = true,

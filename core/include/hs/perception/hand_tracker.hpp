@@ -97,8 +97,11 @@ class HandTracker {
   void accept(const Vec3& surface, int boundary, const PointCloud& cloud, Seconds now, bool fresh);
   /// Restarts the track at `position` as it was at `stamp`, re-tracking the frames kept since.
   void restart_from(const Vec3& position, Seconds stamp, Side side);
-  /// False when a hand estimate is farther from its shoulder (keypoints) than an arm reaches.
+  /// False when a hand estimate is farther from its shoulder (keypoints) than an arm reaches: than
+  /// this person's arm plus arm_margin once it was measured, and never than max_arm_reach.
   bool within_arm_reach(const Vec3& position, Seconds stamp) const;
+  /// The arm's length (shoulder to hand keypoint along the limb), median of the recent detections.
+  std::optional<double> arm_length(Side side) const;
   /// Where the track was at `stamp` (interpolated), if it was tracking then.
   std::optional<Vec3> position_at(Seconds stamp) const;
 
@@ -111,6 +114,8 @@ class HandTracker {
   Vec3 robot_torso_ = Vec3(0.44, 0, 1.0);
   std::optional<Vec3> person_;
   std::array<std::optional<std::pair<Seconds, Vec3>>, 2> shoulder_;  // (capture stamp, base frame) per side
+  std::array<std::deque<double>, 2> arm_lengths_;  // per side: the last kArmSamples measured from keypoints
+  static constexpr std::size_t kArmSamples = 21;
   HandTrackResult result_;
   Seconds start_time_ = 0;
   std::deque<CloudPtr> queue_;
