@@ -152,10 +152,12 @@ TEST(Evaluate, TheEarlyGiveIsTakenInMotion) {
 // The early take (task 8): asked to take early, the person steps in and goes for the coming object
 // (leaning in, the closing of the hand timed to meet it): some takes happen before the robot's base
 // trajectory is over: those that pull hard enough for the force-derivative trigger (the thesis: in
-// motion needs more force). Measured 8 of 30 in `evaluate` (7 of the 11 pulls of 6.3 N or more).
+// motion needs more force). Measured 8 of 30 in `evaluate`, 6 of the 30 `semi` trials from
+// seed 100 (none of the first 12: since the tracker keeps to the taker's hanging hand, the robot
+// sees the reach sooner and its base trajectory is over sooner).
 TEST(Evaluate, TheEarlyTakeIsSometimesInMotion) {
-  const auto moving = in_motion_trials("task08_early_take.yaml", 100, 112);
-  EXPECT_GE(moving.size(), 2u) << "of 12";
+  const auto moving = in_motion_trials("task08_early_take.yaml", 100, 124);
+  EXPECT_GE(moving.size(), 2u) << "of 24";
   for (const EvaluationRecord& r : moving) {
     // the person had hold of the object before the trigger, and the adaption never took over
     ASSERT_TRUE(r.contact_time && r.trigger_time);
