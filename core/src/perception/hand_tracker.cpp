@@ -85,6 +85,11 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
       lengths.push_back((el.position - sh.position).norm() + (wr.position - el.position).norm() +
                         (hd.position - wr.position).norm());
       while (lengths.size() > kArmSamples) lengths.pop_front();
+      if (lengths.size() >= 5) {  // the median, here rather than in every tracking step's arm test
+        std::vector<double> v(lengths.begin(), lengths.end());
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+        arm_[static_cast<std::size_t>(k)] = v[v.size() / 2];
+      }
     }
   }
   const bool waiting = result_.state == TrackState::kInitializing;
@@ -197,14 +202,6 @@ bool HandTracker::within_arm_reach(const Vec3& position, Seconds stamp) const {
   double reach = p.max_arm_reach;
   if (const auto arm = arm_length(result_.hand)) reach = std::min(reach, *arm + p.arm_margin);
   return (position - sh->second).norm() <= reach;
-}
-
-std::optional<double> HandTracker::arm_length(Side side) const {
-  const auto& lengths = arm_lengths_[static_cast<std::size_t>(side)];
-  std::vector<double> v(lengths.begin(), lengths.end());
-  if (v.size() < 5) return std::nullopt;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 void HandTracker::add_cloud(const CloudPtr& cloud, Seconds now) {

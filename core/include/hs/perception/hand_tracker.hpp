@@ -101,7 +101,7 @@ class HandTracker {
   /// this person's arm plus arm_margin once it was measured, and never than max_arm_reach.
   bool within_arm_reach(const Vec3& position, Seconds stamp) const;
   /// The arm's length (shoulder to hand keypoint along the limb), median of the recent detections.
-  std::optional<double> arm_length(Side side) const;
+  std::optional<double> arm_length(Side side) const { return arm_[static_cast<std::size_t>(side)]; }
   /// Where the track was at `stamp` (interpolated), if it was tracking then.
   std::optional<Vec3> position_at(Seconds stamp) const;
 
@@ -115,6 +115,7 @@ class HandTracker {
   std::optional<Vec3> person_;
   std::array<std::optional<std::pair<Seconds, Vec3>>, 2> shoulder_;  // (capture stamp, base frame) per side
   std::array<std::deque<double>, 2> arm_lengths_;  // per side: the last kArmSamples measured from keypoints
+  std::array<std::optional<double>, 2> arm_;       // per side: their median, once there are five
   static constexpr std::size_t kArmSamples = 21;
   HandTrackResult result_;
   Seconds start_time_ = 0;
