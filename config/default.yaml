@@ -207,6 +207,11 @@ prediction:
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)
     lock_speed_share: 0.6  # either lock waits until the hand slowed below this share of its peak speed range 0..1 (live)
+    fusion: "prior"  # eq 8.10 blends the dynamic OTP with the static one (blend), or with the minimum-jerk fit's end point, the static OTP its prior (prior) (one of: blend prior) (live)
+    prior_along_sd: 0.09  # fusion prior: spread of the OTP around the static one along the receiver-person axis [m] range 0.005..2 (live)
+    prior_across_sd: 0.08  # fusion prior: the same across the axis [m] range 0.005..2 (live)
+    prior_vertical_sd: 0.07  # fusion prior: the same vertically [m] range 0.005..2 (live)
+    sample_sd: 0.07  # fusion prior: spread of the tracked hand around the fitted minimum-jerk path [m] range 0.001..0.5 (live)
 motion:
   receive_arm: "nearest"  # the arm that receives: the one on the OTP's side, or a fixed one (one of: nearest right left) (live)
   receive_arm_margin: 0  # with nearest: the left arm receives when the OTP is this far left of the torso centre [m] range -0.5..0.5 (live)

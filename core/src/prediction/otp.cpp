@@ -39,9 +39,21 @@ class ReachObserver {
     min_acc_ = 0;
     speed_done_ = acc_done_ = dec_done_ = false;
     landmarks_.clear();
+    prior_.reset();
+    posterior_.reset();
   }
   void set_receiver(const ReceiverFrame& r) { receiver_ = r; }
   void set_body_velocity(const Vec3& v) { body_velocity_ = v; }
+  /// The end point the posterior fit is drawn towards (fusion: prior): the static OTP.
+  void set_prior(const Vec3& end) { prior_ = end; }
+  bool has_prior() const { return prior_.has_value(); }
+  /// The reach so far fitted with the static OTP as prior on its end point (fusion: prior).
+  struct Posterior {
+    Seconds t0;
+    double duration;
+    Vec3 start, end;
+  };
+  const std::optional<Posterior>& posterior() const { return posterior_; }
 
   void add(Seconds t, const Vec3& hand) {
     if (!samples_.empty() && t <= samples_.back().t) return;  // out of order: ignored
@@ -121,6 +133,7 @@ class ReachObserver {
     while (centred_.size() > 300) centred_.pop_front();
     update_end_time();
     if (p_.model_fit) refine_model();
+    if (p_.fusion == OtpFusion::kPrior) posterior_end();
   }
 
   // A reach is on once the speed at the newest sample (the end of the fit window: no lag) stayed
@@ -161,7 +174,11 @@ class ReachObserver {
 
   // Least squares of a minimum-jerk reach from t0 over T, with a free start and end point (linear in
   // the two points), over the samples since `from`: the residual sum of squares and the start point.
-  double fit_points(Seconds t0, double T, Seconds from, Vec3* start_point) const {
+  // With the prior the cost also holds the end point's distance from the prior end point over its
+  // spread, in units of the samples' spread: the maximum a posteriori end point for Gaussian noise
+  // and a Gaussian prior.
+  double fit_points(Seconds t0, double T, Seconds from, Vec3* start_point, Vec3* end_point = nullptr,
+                    bool with_prior = false) const {
     double ss = 0, sr = 0, rr = 0, pp = 0;
     Vec3 ps = Vec3::Zero(), pr = Vec3::Zero();
     int n = 0;
@@ -178,10 +195,34 @@ class ReachObserver {
     }
     const double det = ss * rr - sr * sr;
     if (n < 4 || std::abs(det) < 1e-12) return 1e30;
+    if (with_prior && prior_) return fit_points_with_prior(ss, sr, rr, pp, pr, ps, start_point, end_point);
     // normal equations [rr sr; sr ss] [h0; hf] = [pr; ps]
     const Vec3 h0 = (ss * pr - sr * ps) / det, hf = (rr * ps - sr * pr) / det;
     if (start_point) *start_point = h0;
+    if (end_point) *end_point = hf;
     return pp - h0.dot(pr) - hf.dot(ps);
+  }
+
+  // The same normal equations per axis of the receiver (along, across, up), the end point's row
+  // holding its prior: [rr sr; sr ss + l] [h0; hf] = [pr; ps + l prior], l = (sample_sd / axis sd)^2.
+  double fit_points_with_prior(double ss, double sr, double rr, double pp, const Vec3& pr, const Vec3& ps,
+                               Vec3* start_point, Vec3* end_point) const {
+    const Vec3 axes[3] = {receiver_.forward(), receiver_.left(), Vec3::UnitZ()};
+    const double sd[3] = {p_.prior_along_sd, p_.prior_across_sd, p_.prior_vertical_sd};
+    const double noise = p_.sample_sd * p_.sample_sd;
+    Vec3 h0 = Vec3::Zero(), hf = Vec3::Zero();
+    double cost = pp;
+    for (int k = 0; k < 3; ++k) {
+      const double l = noise / (sd[k] * sd[k]), a = pr.dot(axes[k]), b = ps.dot(axes[k]), m = prior_->dot(axes[k]);
+      const double det = (ss + l) * rr - sr * sr;
+      const double x0 = ((ss + l) * a - sr * (b + l * m)) / det, xf = (rr * (b + l * m) - sr * a) / det;
+      cost += rr * x0 * x0 + 2.0 * sr * x0 * xf + ss * xf * xf - 2.0 * (x0 * a + xf * b) + l * (xf - m) * (xf - m);
+      h0 += x0 * axes[k];
+      hf += xf * axes[k];
+    }
+    if (start_point) *start_point = h0;
+    if (end_point) *end_point = hf;
+    return cost;
   }
 
   struct SearchBox {
@@ -191,7 +232,7 @@ class ReachObserver {
   // Pattern search over (start, duration) inside `box` minimising fit_points from (t0, T) with
   // residual `best`: move to the best of the eight neighbours, halve the steps when none is better.
   void pattern_search(Seconds& t0, double& T, double& best, Seconds from, const SearchBox& box, double step_t0,
-                      double step_T, double min_step) const {
+                      double step_T, double min_step, bool with_prior = false) const {
     for (int iter = 0; iter < 200 && step_t0 > min_step; ++iter) {
       bool moved = false;
       const Seconds c0 = t0;
@@ -201,7 +242,7 @@ class ReachObserver {
           const Seconds a = c0 + i * step_t0;
           const double b = cT + j * step_T;
           if ((i == 0 && j == 0) || a < box.t0_lo || a > box.t0_hi || b < box.T_lo || b > box.T_hi) continue;
-          const double r = fit_points(a, b, from, nullptr);
+          const double r = fit_points(a, b, from, nullptr, nullptr, with_prior);
           if (r < best) {
             best = r;
             t0 = a;
@@ -318,6 +359,25 @@ class ReachObserver {
     updates_ |= 8;
   }
 
+  // The end point of the reach so far with the static OTP as prior (fusion: prior): the whole model
+  // fitted again, start and duration too, from the newest such fit (or the observer's timing).
+  // The timing matters most: early in the reach a shorter reach to a nearer end explains the samples
+  // as well as a longer one to a further end, and the prior picks between them. The observer's own
+  // timing, the end time and the dynamic OTP of eq 8.8 stay the samples' alone.
+  void posterior_end() {
+    const Seconds now = samples_.back().t;
+    if (!prior_ || now - onset_->t < p_.model_fit_after) return;
+    const Seconds lo = first_onset_ - p_.onset_search, from = lo - 0.2;
+    Seconds t0 = posterior_ ? posterior_->t0 : std::max(onset_->t, lo);
+    double T = posterior_ ? posterior_->duration : tf_ - t0;
+    double best = fit_points(t0, T, from, nullptr, nullptr, true);
+    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration}, 0.02, 0.08, 1e-4,
+                   true);
+    Vec3 h0, hf;
+    if (fit_points(t0, T, from, &h0, &hf, true) > 1e29) return;
+    posterior_ = Posterior{t0, T, h0, hf};
+  }
+
   void update_end_time() {
     const std::size_t n = centred_.size();
     const Centred& c = centred_.back();
@@ -374,6 +434,8 @@ class ReachObserver {
   std::size_t peak_speed_i_ = 0, peak_acc_i_ = 0, min_acc_i_ = 0;
   bool speed_done_ = false, acc_done_ = false, dec_done_ = false;
   std::vector<std::pair<double, Seconds>> landmarks_;  // (tau, time) of the extrema seen
+  std::optional<Vec3> prior_;                          // the posterior fit's prior end point (the static OTP)
+  std::optional<Posterior> posterior_;                 // the newest fit with the prior
 };
 
 class PredictorBase : public OtpPredictor {
@@ -469,31 +531,27 @@ class IntegratedPredictor final : public PredictorBase {
       return out;
     }
     const Vec3& s = static_at_onset();
+    if (!observer_.has_prior()) observer_.set_prior(s);
     out.static_otp = s;
-    const Seconds t0 = observer_.t0(), tf = observer_.tf();
-    const Vec3& h0 = observer_.h0();
+    // the dynamic OTP from the samples alone (the observer's timing), as published
+    out.dynamic_otp = dynamic(t, hand, observer_.t0(), observer_.tf(), observer_.h0());
+    // the integrated OTP blends towards the static OTP with that timing (fusion: blend), or towards
+    // the posterior end point with the posterior's timing (fusion: prior)
+    const bool prior = p_.fusion == OtpFusion::kPrior;
+    const auto& post = observer_.posterior();
+    const Seconds t0 = prior && post ? post->t0 : observer_.t0();
+    const Seconds tf = prior && post ? post->t0 + post->duration : observer_.tf();
     const double tau = (t - t0) / (tf - t0);
-    if (tau >= p_.min_tau) {
-      Vec3 d = tau >= 1.0 ? hand : Vec3((hand - h0) / min_jerk_profile(tau) + h0);  // eq 8.8
-      const double extent = (d - h0).norm();
-      if (extent > p_.max_extent) d = h0 + (d - h0) * (p_.max_extent / extent);
-      out.dynamic_otp = d;
-    }
+    const std::optional<Vec3> d = prior && post ? dynamic(t, hand, t0, tf, post->start) : out.dynamic_otp;
     const Seconds ts = t0 + p_.usable_after;
     if (locked_) {
       out.stage = OtpStage::kLocked;
       out.integrated_otp = hand;
-    } else if (t < ts || !out.dynamic_otp) {
+    } else if (t < ts || !d || (prior && !post)) {
       out.stage = OtpStage::kFixed;
       out.integrated_otp = s;
     } else {
-      double w = std::clamp((t - ts) / std::max(1e-3, tf - ts), 0.0, 1.0);  // eq 8.10
-      // eq 8.8 divides the hand's travel by the profile: early in the reach a wrong end time throws
-      // the dynamic OTP far off. One further from the static OTP than trust_radius weighs less,
-      // by (radius / distance)^2 (a Cauchy-like robust weight; 0: the thesis's linear blend).
-      const double gap = (*out.dynamic_otp - s).norm(), r = p_.trust_radius;
-      if (r > 0 && gap > r) w *= (r / gap) * (r / gap);
-      const Vec3 blended = w * *out.dynamic_otp + (1.0 - w) * s;                   // eq 8.9
+      const Vec3 blended = blend(*d, prior ? post->end : s, t, ts, tf);
       out.stage = OtpStage::kBlended;
       out.integrated_otp = blended;
       // only once the hand slows down: a wrong, early end time must not pin the OTP on a hand that
@@ -511,6 +569,27 @@ class IntegratedPredictor final : public PredictorBase {
   }
 
  private:
+  // Eq 8.8 for a reach from h0 at t0 ending at tf: none before min_tau, the hand itself after tf.
+  std::optional<Vec3> dynamic(Seconds t, const Vec3& hand, Seconds t0, Seconds tf, const Vec3& h0) const {
+    const double tau = (t - t0) / (tf - t0);
+    if (!(tau >= p_.min_tau)) return std::nullopt;
+    Vec3 d = tau >= 1.0 ? hand : Vec3((hand - h0) / min_jerk_profile(tau) + h0);  // eq 8.8
+    const double extent = (d - h0).norm();
+    if (extent > p_.max_extent) d = h0 + (d - h0) * (p_.max_extent / extent);
+    return d;
+  }
+
+  // Eq 8.9 with eq 8.10's weight. Eq 8.8 divides the hand's travel by the profile: early in the reach
+  // a wrong end time throws the dynamic OTP far off. One further from the static OTP than
+  // trust_radius weighs less, by (radius / distance)^2 (a Cauchy-like robust weight; 0: the thesis's
+  // linear blend).
+  Vec3 blend(const Vec3& dynamic, const Vec3& s, Seconds t, Seconds ts, Seconds tf) const {
+    double w = std::clamp((t - ts) / std::max(1e-3, tf - ts), 0.0, 1.0);  // eq 8.10
+    const double gap = (dynamic - s).norm(), r = p_.trust_radius;
+    if (r > 0 && gap > r) w *= (r / gap) * (r / gap);
+    return w * dynamic + (1.0 - w) * s;  // eq 8.9
+  }
+
   // Stage-based, scaled by how well the minimum-jerk model with this end point explains the reach.
   double confidence(const OtpPrediction& out, double tau) const {
     double c = out.stage == OtpStage::kFixed ? 0.2 : (out.stage == OtpStage::kBlended ? 0.3 + 0.5 * std::min(1.0, tau) : 0.95);

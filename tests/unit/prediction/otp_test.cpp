@@ -158,6 +158,57 @@ TEST(OtpPrediction, StagesGoFixedBlendedLocked) {
   EXPECT_EQ(order, (std::vector<OtpStage>{OtpStage::kFixed, OtpStage::kBlended, OtpStage::kLocked}));
 }
 
+// fusion: prior. A slow reach (1.6 s, the guess 1.24 s) to where the static OTP says, and one to a
+// point 0.15 m nearer the robot. Early in the reach its samples fit a short reach to a near end as well as
+// a long one to a far end; the prior picks between them, so where the reach ends at the static OTP
+// the integrated OTP stays much nearer it than the blend with the samples' own timing does. Where it
+// ends elsewhere, the samples overrule the prior before the end. The dynamic OTP (eq 8.8) is the
+// samples' alone in either fusion.
+TEST(OtpPrediction, ThePriorPicksTheReachTheStaticOtpExpects) {
+  IdealReach r;
+  r.duration = 1.6;
+  const auto run = [&](OtpFusion fusion, double* mid_error, double* end_error, std::vector<Vec3>* dynamic) {
+    OtpParams p;
+    p.fusion = fusion;
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(robot());
+    pred->initiate(0.0);
+    Rng rng(7);
+    *mid_error = 0;
+    for (int k = 0; k <= 90; ++k) {
+      const double t = k / r.rate, tau = (t - r.t0) / r.duration;
+      const OtpPrediction o = pred->update(t, r.at(t) + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.004);
+      if (!o.integrated_otp) continue;
+      const double e = (*o.integrated_otp - r.b).norm();
+      if (tau >= 0.25 && tau <= 0.6) *mid_error = std::max(*mid_error, e);
+      *end_error = e;
+      if (o.dynamic_otp) dynamic->push_back(*o.dynamic_otp);
+    }
+  };
+  // where the static OTP of this start lies (the predictor's stand-in body: no keypoints)
+  OtpParams p;
+  auto probe = make_otp_predictor(OtpMethod::kIntegrated, p);
+  probe->set_receiver(robot());
+  probe->initiate(0.0);
+  const Vec3 s = probe->update(0.0, r.a).static_otp.value_or(Vec3::Zero());
+  ASSERT_GT((s - r.a).norm(), 0.3);
+
+  r.b = s;
+  double mid_prior = 0, end_prior = 0, mid_blend = 0, end_blend = 0;
+  std::vector<Vec3> dyn_prior, dyn_blend;
+  run(OtpFusion::kPrior, &mid_prior, &end_prior, &dyn_prior);
+  run(OtpFusion::kBlend, &mid_blend, &end_blend, &dyn_blend);
+  EXPECT_GT(mid_blend, 0.05) << "the samples' own timing is wrong early on";
+  EXPECT_LT(mid_prior, 0.5 * mid_blend) << "the prior's is not";
+  EXPECT_LT(end_prior, 0.02);
+  ASSERT_EQ(dyn_prior.size(), dyn_blend.size());
+  for (std::size_t i = 0; i < dyn_prior.size(); ++i) EXPECT_LT((dyn_prior[i] - dyn_blend[i]).norm(), 1e-12);
+
+  r.b = s + Vec3(-0.15, 0.0, 0.0);  // 0.15 m nearer the robot than the prior
+  run(OtpFusion::kPrior, &mid_prior, &end_prior, &dyn_prior);
+  EXPECT_LT(end_prior, 0.02) << "the samples overrule a wrong prior by the end";
+}
+
 // A reach whose speed peak comes late (the hand dawdles, then hurries): the end-time updates come
 // too early and eq 8.8 throws the dynamic OTP far past the end. Where it is furthest from the static
 // OTP, the trust radius keeps the blend much nearer the static one; both runs end on the hand.
@@ -173,6 +224,7 @@ TEST(OtpPrediction, AWildDynamicOtpWeighsLessInTheBlend) {
   };
   const auto run = [&](double radius, double* last) {
     OtpParams p;
+    p.fusion = OtpFusion::kBlend;  // the static OTP in the blend, as eq 8.9 has it
     p.trust_radius = radius;
     auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
     pred->set_receiver(robot());

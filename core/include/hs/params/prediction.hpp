@@ -14,6 +14,13 @@ inline constexpr std::string_view kOtpMethodNames[] = {"integrated", "current_ha
 enum class OtpDistanceFrom { kHand, kTorso };
 inline constexpr std::string_view kOtpDistanceFromNames[] = {"hand", "torso"};
 
+/// What eq 8.10's blend draws the dynamic OTP towards: the static OTP (the thesis), or the end point
+/// of the minimum-jerk fit with the static OTP as its prior (the maximum a posteriori end: early in
+/// the reach, while the samples say little about the end, it stays near the static OTP; as they
+/// come to say more, it follows them).
+enum class OtpFusion { kBlend, kPrior };
+inline constexpr std::string_view kOtpFusionNames[] = {"blend", "prior"};
+
 struct OtpParams {
   OtpMethod method = OtpMethod::kIntegrated;  // the predictor, or one of the two baselines
   // static OTP (eq 8.2)
@@ -56,6 +63,15 @@ struct OtpParams {
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
   double lock_speed_share = 0.6;   // [1] either lock waits until the hand slowed below this share of the reach's peak speed
+  OtpFusion fusion = OtpFusion::kPrior;
+  // fusion: prior. The spread of where people hand over around the static OTP, in the receiver's
+  // axes, and of the tracked hand around the fitted minimum-jerk path (more than the tracker's
+  // noise: its errors are correlated from frame to frame, and people's reaches are not quite
+  // minimum jerk): their ratios weigh the prior against the samples.
+  double prior_along_sd = 0.09;     // [m] along the receiver-person axis
+  double prior_across_sd = 0.08;    // [m] across it
+  double prior_vertical_sd = 0.07;  // [m]
+  double sample_sd = 0.07;          // [m]
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -123,6 +139,17 @@ struct OtpParams {
                    .doc = "and locks at the latest at this share of the reach"});
     v(s.lock_speed_share, {.name = "lock_speed_share", .unit = "1", .min = 0, .max = 1, .live = true,
                            .doc = "either lock waits until the hand slowed below this share of its peak speed"});
+    v(s.fusion, {.name = "fusion", .live = true,
+                 .doc = "eq 8.10 blends the dynamic OTP with the static one (blend), or with the minimum-jerk fit's end point, the static OTP its prior (prior)",
+                 .choices = kOtpFusionNames});
+    v(s.prior_along_sd, {.name = "prior_along_sd", .unit = "m", .min = 0.005, .max = 2, .live = true,
+                         .doc = "fusion prior: spread of the OTP around the static one along the receiver-person axis"});
+    v(s.prior_across_sd, {.name = "prior_across_sd", .unit = "m", .min = 0.005, .max = 2, .live = true,
+                          .doc = "fusion prior: the same across the axis"});
+    v(s.prior_vertical_sd, {.name = "prior_vertical_sd", .unit = "m", .min = 0.005, .max = 2, .live = true,
+                            .doc = "fusion prior: the same vertically"});
+    v(s.sample_sd, {.name = "sample_sd", .unit = "m", .min = 0.001, .max = 0.5, .live = true,
+                    .doc = "fusion prior: spread of the tracked hand around the fitted minimum-jerk path"});
   }
 };
 

@@ -12,7 +12,9 @@
 //                   deceleration peak tf = t0 + (t - t0) / 0.7887          (eqs 8.4, 8.6, 8.7 with + t0)
 //   integrated OTP  W OTP_d + (1 - W) OTP_s, W = (t - ts) / (tf - ts) in [0, 1]          (eqs 8.9, 8.10)
 //                   in three stages: fixed at the static OTP until ts, blended, then locked to the
-//                   hand once the two are close (or late in the reach)
+//                   hand once the two are close (or late in the reach). With fusion: prior (the
+//                   default) OTP_s in the blend is the end point of the minimum-jerk fit to the reach
+//                   so far, the static OTP its Gaussian prior (maximum a posteriori).
 //
 // Two baselines behind the same interface: the current hand position (purely reactive) and
 // constant-velocity extrapolation to the nominal end time.
