@@ -180,6 +180,8 @@ prediction:
     distance_from: "torso"  # static OTP distance as a share of the hand's (thesis) or the torso's distance (one of: hand torso) (live)
     lateral_share: 0.5  # static OTP offset: share of the wrist's offset from the torso kept (0: eq 8.2) range 0..1 (live)
     min_distance: 0.5  # static OTP distance: never closer to the receiver than this (0: eq 8.2) [m] range 0..1.5 (live)
+    arm_reach: 0.75  # static OTP distance: never further in front of the person's torso than this (0: eq 8.2) [m] range 0..1.5 (live)
+    hand_wrist_gap: 0.25  # static OTP: a tracked hand this far from the wrist keypoint is taken for a false lock, the wrist stands in (0: never) [m] range 0..2 (live)
     default_duration: 1.24  # reach duration before the end-time updates [s] range 0.2..5 (live)
     min_tau: 0.12  # no dynamic prediction before this share of the reach range 0.01..0.9 (live)
     max_extent: 1.2  # longest believable predicted reach [m] range 0.1..5 (live)

@@ -479,11 +479,13 @@ class PredictorBase : public OtpPredictor {
       if (b.wrist) wrist = b.wrist;
       if (b.torso) torso = b.torso;
     }
-    Vec3 away = hand - receiver_.origin;
+    // the tracker locked onto something else (the other hand, a shoulder) while the keypoints still
+    // see the wrist: the wrist says more about where this hand is
+    const Vec3 at = wrist && p_.hand_wrist_gap > 0 && (hand - *wrist).norm() > p_.hand_wrist_gap ? *wrist : hand;
+    Vec3 away = at - receiver_.origin;
     away.z() = 0;
     away = away.norm() > 1e-6 ? Vec3(away.normalized()) : receiver_.forward();
-    return static_otp(receiver_, hand, wrist ? *wrist : hand,
-                      torso ? *torso : Vec3(hand + 0.25 * away + Vec3(0, 0, 0.35)), p_);
+    return static_otp(receiver_, at, wrist ? *wrist : at, torso ? *torso : Vec3(at + 0.25 * away + Vec3(0, 0, 0.35)), p_);
   }
   // The static OTP: following the posture while the handover is on and the reach not yet, fixed at
   // the reach onset from the start point h0 and the body as it was at t0.
@@ -686,8 +688,10 @@ Vec3 static_otp(const ReceiverFrame& r, const Vec3& hand, const Vec3& wrist, con
   const double height = p.wrist_weight * wrist.z() + p.torso_weight * torso.z();  // eq 8.2
   // people hand over outside the partner's intimate space (Hall: 0.46 m): one who stands close
   // holds the object nearer the own body rather than at the midpoint
-  const double dist =
-      std::max(p.min_distance, p.distance_factor * distance(p.distance_from == OtpDistanceFrom::kHand ? hand : torso));
+  // and one who stands far off holds it out at arm's length (and a lean), not at the midpoint
+  double dist = p.distance_factor * distance(p.distance_from == OtpDistanceFrom::kHand ? hand : torso);
+  if (p.arm_reach > 0) dist = std::max(dist, distance(torso) - p.arm_reach);
+  dist = std::max(p.min_distance, dist);
   const double off = offset(hand) + (offset(torso) - offset(wrist)) + p.lateral_share * (offset(wrist) - offset(torso));
   Vec3 out = r.origin + f * dist + l * off;
   out.z() = height;

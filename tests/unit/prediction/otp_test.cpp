@@ -39,6 +39,7 @@ TEST(OtpPrediction, StaticOtpFollowsEquation82) {
   p.distance_factor = 0.4;
   p.lateral_share = 0.0;
   p.min_distance = 0.0;
+  p.arm_reach = 0.0;
   const Vec3 hand(1.6, 0.2, 0.9), wrist(1.62, 0.22, 0.95), torso(1.75, 0.05, 1.25);
   const Vec3 s = static_otp(r, hand, wrist, torso, p);
   EXPECT_NEAR(s.z(), 0.65 * 0.95 + 0.35 * 1.25, 1e-12);
@@ -62,6 +63,7 @@ TEST(OtpPrediction, AStaticOtpStaysOutsideTheReceiversIntimateSpace) {
   OtpParams p;
   p.distance_factor = 0.44;
   p.min_distance = 0.5;
+  p.arm_reach = 0.0;  // the far bound: below
   const Vec3 wrist(1.5, 0.2, 1.0);
   // far enough away: the share of the torso's distance
   const Vec3 far_torso(0.44 + 1.4, 0.05, 1.25);
@@ -75,6 +77,42 @@ TEST(OtpPrediction, AStaticOtpStaysOutsideTheReceiversIntimateSpace) {
   EXPECT_NEAR(thesis.x() - 0.44, 0.44 * 0.9, 1e-12);
   EXPECT_NEAR(thesis.y(), s.y(), 1e-12);
   EXPECT_NEAR(thesis.z(), s.z(), 1e-12);
+  // and one who stops far off cannot hold it out at the share: at most an arm's length and a lean
+  // in front of the own torso. 1.8 m away, 0.44 of it would be 1.01 m in front of the person
+  p.min_distance = 0.5;
+  p.arm_reach = 0.75;
+  const Vec3 very_far_torso(0.44 + 1.8, 0.05, 1.25);
+  EXPECT_NEAR(static_otp(r, Vec3(1.6, 0.2, 0.9), wrist, very_far_torso, p).x() - 0.44, 1.8 - 0.75, 1e-12);
+  const Vec3 usual_torso(0.44 + 1.3, 0.05, 1.25);  // the share: 0.73 m in front of the person
+  EXPECT_NEAR(static_otp(r, Vec3(1.6, 0.2, 0.9), wrist, usual_torso, p).x() - 0.44, 0.44 * 1.3, 1e-12);
+  p.arm_reach = 0.0;  // eq 8.2's share however far
+  EXPECT_NEAR(static_otp(r, Vec3(1.6, 0.2, 0.9), wrist, very_far_torso, p).x() - 0.44, 0.44 * 1.8, 1e-12);
+}
+
+// The tracker locked onto something else (the other hand): the wrist keypoint stands in for the
+// hand in eq 8.2 while the handover waits for the reach, and in the static OTP fixed at the onset.
+TEST(OtpPrediction, AHandFarFromItsWristKeypointIsNotTrustedForTheStaticOtp) {
+  const ReceiverFrame r = robot();
+  OtpParams p;
+  p.hand_wrist_gap = 0.25;
+  const Vec3 wrist(1.55, 0.2, 0.85), torso(1.75, 0.05, 1.25);
+  const auto static_seen = [&](const Vec3& hand) {
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(r);
+    pred->set_body(0.0, wrist, torso);
+    pred->initiate(0.0);
+    std::optional<Vec3> s;
+    for (int k = 0; k < 10; ++k) s = pred->update(k / 30.0, hand).static_otp;
+    return *s;
+  };
+  const Vec3 other_hand(1.5, -0.25, 1.2);  // 0.6 m from the wrist
+  EXPECT_LT((static_seen(other_hand) - static_otp(r, wrist, wrist, torso, p)).norm(), 1e-9);
+  const Vec3 hand(1.6, 0.22, 0.83);  // next to its wrist: the hand, as eq 8.2 has it
+  EXPECT_LT((static_seen(hand) - static_otp(r, hand, wrist, torso, p)).norm(), 1e-9);
+  EXPECT_GT((static_otp(r, hand, wrist, torso, p) - static_otp(r, wrist, wrist, torso, p)).norm(), 0.01);
+  p.hand_wrist_gap = 0.0;  // never: the tracked hand whatever the keypoints say
+  EXPECT_LT((static_seen(other_hand) - static_otp(r, other_hand, wrist, torso, p)).norm(), 1e-9);
+  EXPECT_GT(std::abs(static_seen(other_hand).y() - static_otp(r, wrist, wrist, torso, p).y()), 0.2);
 }
 
 TEST(OtpPrediction, RecoversTheEndPointOfAnIdealReachWithinAMillimetre) {

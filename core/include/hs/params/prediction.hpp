@@ -30,6 +30,8 @@ struct OtpParams {
   OtpDistanceFrom distance_from = OtpDistanceFrom::kTorso;
   double lateral_share = 0.5;      // [1] offset moved this share of the wrist's side offset from the torso (0: eq 8.2)
   double min_distance = 0.5;       // [m] nor closer to the receiver than this: outside its intimate space (0: eq 8.2)
+  double arm_reach = 0.75;         // [m] nor further in front of the person's torso than an arm and a lean reach (0: eq 8.2)
+  double hand_wrist_gap = 0.25;    // [m] a tracked hand this far from the wrist keypoint is on something else: the wrist stands in (0: never)
   // dynamic OTP (eqs 8.3-8.8)
   double default_duration = 1.24;  // [s] reach duration until the end-time updates
   double min_tau = 0.12;           // [1] no dynamic prediction before this share of the reach
@@ -89,6 +91,10 @@ struct OtpParams {
                         .doc = "static OTP offset: share of the wrist's offset from the torso kept (0: eq 8.2)"});
     v(s.min_distance, {.name = "min_distance", .unit = "m", .min = 0, .max = 1.5, .live = true,
                        .doc = "static OTP distance: never closer to the receiver than this (0: eq 8.2)"});
+    v(s.arm_reach, {.name = "arm_reach", .unit = "m", .min = 0, .max = 1.5, .live = true,
+                    .doc = "static OTP distance: never further in front of the person's torso than this (0: eq 8.2)"});
+    v(s.hand_wrist_gap, {.name = "hand_wrist_gap", .unit = "m", .min = 0, .max = 2, .live = true,
+                         .doc = "static OTP: a tracked hand this far from the wrist keypoint is taken for a false lock, the wrist stands in (0: never)"});
     v(s.default_duration, {.name = "default_duration", .unit = "s", .min = 0.2, .max = 5, .live = true,
                            .doc = "reach duration before the end-time updates"});
     v(s.min_tau, {.name = "min_tau", .unit = "1", .min = 0.01, .max = 0.9, .live = true,
