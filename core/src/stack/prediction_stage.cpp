@@ -80,10 +80,6 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
     latest_ = predictor_->update(stamp, position);
     // a hand held out and still: the person waits with it out (no reach left to see)
     const OtpParams& p = params_.prediction.otp;
-    if (!still_since_ || (position - still_at_).norm() > p.presented_still) {
-      still_since_ = stamp;
-      still_at_ = position;
-    }
     const auto person = perception.person();
     // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
     // as far to the side) is no offer
@@ -91,6 +87,12 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
     if (person) {
       const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
       out = towards.norm() > 1e-6 && (position.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
+    }
+    // still out there for presented_time: a hand that rested nearer the body and crosses the extent
+    // as its reach sets off (slowly: the first fifth of a reach covers 6 % of it) is no offer
+    if (!out || !still_since_ || (position - still_at_).norm() > p.presented_still) {
+      still_since_ = stamp;
+      still_at_ = position;
     }
     presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
     if (presented_) latest_.integrated_otp = position;
