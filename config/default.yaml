@@ -208,7 +208,7 @@ prediction:
     lock_distance: 0.06  # integrated OTP locks to the hand this close to it [m] range 0..0.5 (live)
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)
-    lock_speed_share: 0.6  # either lock waits until the hand slowed below this share of its peak speed range 0..1 (live)
+    lock_speed_share: 0.4  # either lock waits until the hand slowed below this share of its peak speed range 0..1 (live)
     fusion: "prior"  # eq 8.10 blends the dynamic OTP with the static one (blend), or with the minimum-jerk fit's end point, the static OTP its prior (prior) (one of: blend prior) (live)
     prior_along_sd: 0.09  # fusion prior: spread of the OTP around the static one along the receiver-person axis [m] range 0.005..2 (live)
     prior_across_sd: 0.08  # fusion prior: the same across the axis [m] range 0.005..2 (live)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace hs {
@@ -427,8 +428,10 @@ TEST(OtpPrediction, TheLockWaitsForTheHandToSlowDown) {
     if (o.stage == OtpStage::kLocked) locked_tau = (t - r.t0) / r.duration;
   }
   ASSERT_TRUE(locked_tau);
-  EXPECT_GE(*locked_tau, 0.7);  // the speed fell below 0.6 of its peak at tau 0.73
-  EXPECT_LE(*locked_tau, 0.9);
+  // the minimum-jerk speed is 16 tau^2 (1 - tau)^2 of its peak: below lock_speed_share after
+  const double slow = 0.5 * (1.0 + std::sqrt(1.0 - std::sqrt(p.lock_speed_share)));  // 0.80 for 0.4
+  EXPECT_GE(*locked_tau, slow - 0.03);
+  EXPECT_LE(*locked_tau, slow + 0.12);  // the speed is the centre of a 7-sample fit: it lags
 }
 
 TEST(OtpPrediction, TheReachStartStaysNearTheTruthOnNoisyData) {

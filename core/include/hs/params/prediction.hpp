@@ -64,7 +64,7 @@ struct OtpParams {
   double lock_distance = 0.06;     // [m] once the integrated OTP is this close to the hand, it locks to the hand
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
-  double lock_speed_share = 0.6;   // [1] either lock waits until the hand slowed below this share of the reach's peak speed
+  double lock_speed_share = 0.4;   // [1] either lock waits until the hand slowed below this share of the reach's peak speed
   OtpFusion fusion = OtpFusion::kPrior;
   // fusion: prior. The spread of where people hand over around the static OTP, in the receiver's
   // axes, and of the tracked hand around the fitted minimum-jerk path (more than the tracker's
