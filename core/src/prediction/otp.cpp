@@ -41,12 +41,15 @@ class ReachObserver {
     landmarks_.clear();
     prior_.reset();
     posterior_.reset();
+    posterior_done_ = false;
   }
   void set_receiver(const ReceiverFrame& r) { receiver_ = r; }
   void set_body_velocity(const Vec3& v) { body_velocity_ = v; }
   /// The end point the posterior fit is drawn towards (fusion: prior): the static OTP.
   void set_prior(const Vec3& end) { prior_ = end; }
   bool has_prior() const { return prior_.has_value(); }
+  /// The integrated OTP locked to the hand: the posterior is no longer asked for, stop fitting it.
+  void finish_posterior() { posterior_done_ = true; }
   /// The reach so far fitted with the static OTP as prior on its end point (fusion: prior).
   struct Posterior {
     Seconds t0;
@@ -366,7 +369,7 @@ class ReachObserver {
   // timing, the end time and the dynamic OTP of eq 8.8 stay the samples' alone.
   void posterior_end() {
     const Seconds now = samples_.back().t;
-    if (!prior_ || now - onset_->t < p_.model_fit_after) return;
+    if (!prior_ || posterior_done_ || now - onset_->t < p_.model_fit_after) return;
     const Seconds lo = first_onset_ - p_.onset_search, from = lo - 0.2;
     Seconds t0 = posterior_ ? posterior_->t0 : std::max(onset_->t, lo);
     double T = posterior_ ? posterior_->duration : tf_ - t0;
@@ -436,6 +439,7 @@ class ReachObserver {
   std::vector<std::pair<double, Seconds>> landmarks_;  // (tau, time) of the extrema seen
   std::optional<Vec3> prior_;                          // the posterior fit's prior end point (the static OTP)
   std::optional<Posterior> posterior_;                 // the newest fit with the prior
+  bool posterior_done_ = false;                        // no more posterior fits this reach
 };
 
 class PredictorBase : public OtpPredictor {
@@ -562,6 +566,7 @@ class IntegratedPredictor final : public PredictorBase {
       const bool close = (blended - hand).norm() < p_.lock_distance && tau >= p_.lock_min_tau;
       if (slowing && (close || tau >= p_.lock_tau)) {
         locked_ = true;
+        observer_.finish_posterior();
         out.stage = OtpStage::kLocked;
         out.integrated_otp = hand;
       }
