@@ -49,6 +49,7 @@ struct Step {
   Vec3 hand = Vec3::Zero();  ///< tracked
   std::optional<Seconds> onset, t_end;  ///< the integrated predictor's reach start and end
   std::optional<Vec3> truth;            ///< the person's true hand centre at the capture
+  Vec3 robot_hand = Vec3::Zero();       ///< the robot's handover frame nearer the person's hand, this tick
 };
 
 struct ReachRecord {
@@ -136,6 +137,12 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
     }
     for (int m = session ? 1 : 0; m < kMethods; ++m) predictors[static_cast<std::size_t>(m)]->consume(*b, perception);
     const HumanTruth& truth = world.human().truth();
+    const Vec3 person_hand = world.human().body().palm[static_cast<std::size_t>(world.human().hand())];
+    Vec3 robot_hand = Vec3::Zero();
+    for (const Side side : {Side::kRight, Side::kLeft}) {
+      const Vec3 p = world.handover_pose(side).translation();
+      if (robot_hand.isZero() || (p - person_hand).norm() < (robot_hand - person_hand).norm()) robot_hand = p;
+    }
     // the predictions made this tick, one step per tracked frame (all three saw the same frames)
     const auto& h0 = history(0);
     if (h0.size() < seen[0]) seen = {};  // a new handover began
@@ -152,6 +159,7 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
       s.hand = h0[i].hand;
       s.onset = h0[i].onset_time;
       s.t_end = h0[i].t_end;
+      s.robot_hand = robot_hand;
       rec.steps.push_back(s);
       if (h0[i].onset_time && !rec.onset) rec.onset = h0[i].onset_time;
       if (h0[i].t_end) rec.predicted_end = h0[i].t_end;
@@ -382,7 +390,7 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
 
   {
     std::ofstream f(args.out / "steps.csv");
-    f << "trial,t,tau,onset,t_end,stage,true_x,true_y,true_z,hand_x,hand_y,hand_z,static_x,static_y,static_z,dynamic_x,dynamic_y,dynamic_z";
+    f << "trial,t,tau,onset,t_end,stage,true_x,true_y,true_z,hand_x,hand_y,hand_z,static_x,static_y,static_z,dynamic_x,dynamic_y,dynamic_z,robot_x,robot_y,robot_z";
     for (int m = 0; m < kMethods; ++m) f << ',' << kMethodPrefix[m] << "otp_x," << kMethodPrefix[m] << "otp_y," << kMethodPrefix[m] << "otp_z";
     f << '\n';
     const auto put = [&](const std::optional<Vec3>& p) {
@@ -397,6 +405,7 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
         put(st.hand);
         put(st.static_otp);
         put(st.dynamic_otp);
+        put(st.robot_hand);
         for (int m = 0; m < kMethods; ++m) put(st.otp[static_cast<std::size_t>(m)]);
         f << '\n';
       }
