@@ -1,5 +1,7 @@
 #include "hs/stack/prediction_stage.hpp"
 
+#include <algorithm>
+
 namespace hs {
 
 namespace {
@@ -31,6 +33,7 @@ void PredictionStage::begin(Seconds now, const PerceptionStage& perception) {
   initiated_ = false;
   presented_ = false;
   still_since_.reset();
+  out_since_.reset();
   latest_ = {};
   history_.clear();
   dynamic_history_.clear();
@@ -80,21 +83,26 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
     latest_ = predictor_->update(stamp, position);
     // a hand held out and still: the person waits with it out (no reach left to see)
     const OtpParams& p = params_.prediction.otp;
-    const auto person = perception.person();
-    // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
-    // as far to the side) is no offer
-    bool out = false;
-    if (person) {
-      const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
-      out = towards.norm() > 1e-6 && (position.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
-    }
-    // still out there for presented_time: a hand that rested nearer the body and crosses the extent
-    // as its reach sets off (slowly: the first fifth of a reach covers 6 % of it) is no offer
-    if (!out || !still_since_ || (position - still_at_).norm() > p.presented_still) {
+    if (!still_since_ || (position - still_at_).norm() > p.presented_still) {
       still_since_ = stamp;
       still_at_ = position;
     }
-    presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
+    // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
+    // as far to the side) is no offer. Out since when: a hand that rested nearer the body and
+    // crosses the extent as its reach sets off (slowly: the first fifth of a reach covers 6 % of
+    // it) is no offer. Once out it stays out while within presented_still of the extent, the wobble
+    // of a still hand, so a hand held out right at the extent (a person who stands close) is one.
+    const auto person = perception.person();
+    std::optional<double> along;
+    if (person) {
+      const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
+      if (towards.norm() > 1e-6) along = (position.head<2>() - *person).dot(towards.normalized());
+    }
+    const double extent = out_since_ ? p.presented_extent - p.presented_still : p.presented_extent;
+    if (!along || *along < extent) out_since_.reset();
+    else if (!out_since_) out_since_ = stamp;
+    presented_ = !latest_.reaching && out_since_.has_value() &&
+                 stamp - std::max(*still_since_, *out_since_) >= p.presented_time;
     if (presented_) latest_.integrated_otp = position;
     history_.push_back(latest_);
     if (latest_.dynamic_otp) {

@@ -199,6 +199,22 @@ TEST(PresentedHand, AReachSettingOffIsNoOffer) {
   EXPECT_GE(watched, 8) << "the hand was tracked as the reach set off";
 }
 
+// A person who stops close (0.76 m) holds the object out only about presented_extent in front of
+// the body, and the tracked hand wobbles across it. Once out, the hand stays out while within
+// presented_still of the extent: reset on every dip, the 0.6 s never passed, the robot's hand met
+// the object nowhere and after six regrasps the person gave up (evaluate, task 5, naive, 1125).
+TEST(PresentedHand, AHandHeldOutRightAtTheExtentIsAnOffer) {
+  bool presented = false;
+  const TaskRun r = run("task05_pushing_give.yaml", PersonaChoice::kNaive, 1125, 30.0,
+                        [&](Seconds, const HandoverStack& stack) {
+                          presented |= stack.prediction().presented();
+                          return OperatorInput{};
+                        });
+  SCOPED_TRACE(r.log());
+  EXPECT_TRUE(presented);
+  EXPECT_EQ(r.holder, ObjectHolder::kRobot);
+}
+
 // The gestures in the whole handover: when the robot gives, its free arm presents below the
 // object during the reach and is back in its neutral pose at the end; when it receives, the hand
 // makes its grab in the air during the reach; the approach ends with the readiness motion.
