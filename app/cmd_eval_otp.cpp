@@ -138,11 +138,9 @@ ReachRecord run_trial(const RobotModel& model, const Params& params, const Trial
     for (int m = session ? 1 : 0; m < kMethods; ++m) predictors[static_cast<std::size_t>(m)]->consume(*b, perception);
     const HumanTruth& truth = world.human().truth();
     const Vec3 person_hand = world.human().body().palm[static_cast<std::size_t>(world.human().hand())];
-    Vec3 robot_hand = Vec3::Zero();
-    for (const Side side : {Side::kRight, Side::kLeft}) {
-      const Vec3 p = world.handover_pose(side).translation();
-      if (robot_hand.isZero() || (p - person_hand).norm() < (robot_hand - person_hand).norm()) robot_hand = p;
-    }
+    const Vec3 right = world.handover_pose(Side::kRight).translation();
+    const Vec3 left = world.handover_pose(Side::kLeft).translation();
+    const Vec3 robot_hand = (right - person_hand).norm() <= (left - person_hand).norm() ? right : left;
     // the predictions made this tick, one step per tracked frame (all three saw the same frames)
     const auto& h0 = history(0);
     if (h0.size() < seen[0]) seen = {};  // a new handover began

@@ -489,7 +489,8 @@ class PredictorBase : public OtpPredictor {
     Vec3 away = at - receiver_.origin;
     away.z() = 0;
     away = away.norm() > 1e-6 ? Vec3(away.normalized()) : receiver_.forward();
-    return static_otp(receiver_, at, wrist ? *wrist : at, torso ? *torso : Vec3(at + 0.25 * away + Vec3(0, 0, 0.35)), p_);
+    return static_otp(receiver_, at, wrist ? *wrist : at,
+                      torso ? *torso : Vec3(at + 0.25 * away + Vec3(0, 0, 0.35)), p_);
   }
   // The static OTP: following the posture while the handover is on and the reach not yet, fixed at
   // the reach onset from the start point h0 and the body as it was at t0.

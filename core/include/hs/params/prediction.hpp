@@ -30,7 +30,7 @@ struct OtpParams {
   OtpDistanceFrom distance_from = OtpDistanceFrom::kTorso;
   double lateral_share = 0.5;      // [1] offset moved this share of the wrist's side offset from the torso (0: eq 8.2)
   double min_distance = 0.5;       // [m] nor closer to the receiver than this: outside its intimate space (0: eq 8.2)
-  double arm_reach = 0.75;         // [m] nor further in front of the person's torso than an arm and a lean reach (0: eq 8.2)
+  double arm_reach = 0.75;         // [m] nor further in front of the person's torso than an arm's length and a lean (0: eq 8.2)
   double hand_wrist_gap = 0.25;    // [m] a tracked hand this far from the wrist keypoint is on something else: the wrist stands in (0: never)
   // dynamic OTP (eqs 8.3-8.8)
   double default_duration = 1.24;  // [s] reach duration until the end-time updates
