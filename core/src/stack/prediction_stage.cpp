@@ -1,7 +1,5 @@
 #include "hs/stack/prediction_stage.hpp"
 
-#include <algorithm>
-
 namespace hs {
 
 namespace {
@@ -33,7 +31,6 @@ void PredictionStage::begin(Seconds now, const PerceptionStage& perception) {
   initiated_ = false;
   presented_ = false;
   still_since_.reset();
-  out_since_.reset();
   latest_ = {};
   history_.clear();
   dynamic_history_.clear();
@@ -87,22 +84,15 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
       still_since_ = stamp;
       still_at_ = position;
     }
-    // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
-    // as far to the side) is no offer. Out since when: a hand that rested nearer the body and
-    // crosses the extent as its reach sets off (slowly: the first fifth of a reach covers 6 % of
-    // it) is no offer. Once out it stays out while within presented_still of the extent, the wobble
-    // of a still hand, so a hand held out right at the extent (a person who stands close) is one.
     const auto person = perception.person();
-    std::optional<double> along;
+    // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
+    // as far to the side) is no offer
+    bool out = false;
     if (person) {
       const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
-      if (towards.norm() > 1e-6) along = (position.head<2>() - *person).dot(towards.normalized());
+      out = towards.norm() > 1e-6 && (position.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
     }
-    const double extent = out_since_ ? p.presented_extent - p.presented_still : p.presented_extent;
-    if (!along || *along < extent) out_since_.reset();
-    else if (!out_since_) out_since_ = stamp;
-    presented_ = !latest_.reaching && out_since_.has_value() &&
-                 stamp - std::max(*still_since_, *out_since_) >= p.presented_time;
+    presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
     if (presented_) latest_.integrated_otp = position;
     history_.push_back(latest_);
     if (latest_.dynamic_otp) {

@@ -171,38 +171,10 @@ TEST(PresentedHand, AnObjectCarriedAtTheHipIsNoOffer) {
   EXPECT_GE(watched, 6) << "the hand was tracked while the person waited";
 }
 
-// A reach sets off slowly (its first fifth covers 6 % of the way): a hand that rested nearer the
-// body crosses presented_extent while it still looks still. Taken for an offer there, it put the
-// OTP on the hand for the frames until the onset was seen (eval-otp: out of the coarse box at the
-// reach start). Only a hand out in front and still there for presented_time is one.
-TEST(PresentedHand, AReachSettingOffIsNoOffer) {
-  Params params;
-  params.sim.human.reach_while_walking = 0.0;  // that reach may not be seen: its held-out hand is an offer
-  int watched = 0;
-  for (int run = 0; run < 10; ++run) {
-    const std::uint64_t seed = 35 + static_cast<std::uint64_t>(run / 2);  // eval-otp's task 3 seeds
-    test::StackSim sim("task03_visual_give.yaml", run % 2 ? PersonaChoice::kSemi : PersonaChoice::kNaive, seed, params);
-    bool seen_setting_off = false;
-    while (sim.world.now() < 15.0 && !sim.stack.prediction().latest().reaching) {
-      sim.tick();
-      // its first half (a reach the predictor never saw ends with the hand held out: an offer then)
-      const HumanTruth& truth = sim.world.human().truth();
-      if (truth.reach_start < 0 || sim.world.now() - truth.reach_start > 0.5 * truth.reach_duration) continue;
-      seen_setting_off |= sim.stack.prediction().initiated();
-      EXPECT_FALSE(sim.stack.prediction().presented())
-          << "run " << run << ", " << sim.world.now() - truth.reach_start
-          << " s into the reach: the reach setting off taken for an offer";
-      if (sim.stack.prediction().presented()) break;
-    }
-    watched += seen_setting_off ? 1 : 0;
-  }
-  EXPECT_GE(watched, 8) << "the hand was tracked as the reach set off";
-}
-
 // A person who stops close (0.76 m) holds the object out only about presented_extent in front of
-// the body, and the tracked hand wobbles across it. Once out, the hand stays out while within
-// presented_still of the extent: reset on every dip, the 0.6 s never passed, the robot's hand met
-// the object nowhere and after six regrasps the person gave up (evaluate, task 5, naive, 1125).
+// the body, and the tracked hand wobbles across it. With the hand's out-time reset on every dip
+// (tried at stop 28) the 0.6 s never passed, the robot's hand met the object nowhere and after six
+// regrasps the person gave up (evaluate, task 5, naive, 1125).
 TEST(PresentedHand, AHandHeldOutRightAtTheExtentIsAnOffer) {
   bool presented = false;
   const TaskRun r = run("task05_pushing_give.yaml", PersonaChoice::kNaive, 1125, 30.0,
