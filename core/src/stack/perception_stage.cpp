@@ -34,7 +34,10 @@ void PerceptionStage::consume(const SensorBatch& batch, Seconds now, const std::
     const double d = (p.position - robot.head<2>()).norm();
     person_distance_ = d;
     const double start_d = params_.perception.start_distance;
-    const bool standing = d < params_.perception.start_standing_distance && p.velocity.norm() < 0.15 && now > 0.5;
+    // a person slowing to a stop short of start_distance: the tracking starts as they come to a
+    // halt, not once the track's lagging velocity says they stand, by which time the reach is on
+    const bool standing = d < params_.perception.start_standing_distance &&
+                          p.velocity.norm() < params_.perception.start_standing_speed && now > 0.5;
     if (auto_start_ && !started_at_ && (d <= start_d || standing)) start(now);
   }
   for (const auto& s : batch.skeletons) tracker_.add_keypoints(s, builder_.camera_pose());

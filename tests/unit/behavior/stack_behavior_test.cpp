@@ -187,6 +187,36 @@ TEST(PresentedHand, AHandHeldOutRightAtTheExtentIsAnOffer) {
   EXPECT_EQ(r.holder, ObjectHolder::kRobot);
 }
 
+// A person who stops short of perception.start_distance (here 1.45 m) may reach as soon as they
+// come to a halt. The tracking starts as they slow below start_standing_speed, so it is on when
+// they stop. (Waiting for the lagging person track to fall below 0.15 m/s, as until stop 29, it
+// came 0.4-1 s after the stop: eval-otp's reaches then had no prediction at their start, 10-25 %
+// into the reach.)
+TEST(TrackingStart, APersonStoppingShortOfTheStartDistanceIsTrackedAsTheyHalt) {
+  const auto in_time = [](double standing_speed) {
+    Params params;
+    params.sim.human.stop_distance_mean = 1.45;
+    params.sim.human.stop_distance_sd = 0.0;
+    params.sim.human.reach_while_walking = 0.0;
+    params.perception.start_standing_speed = standing_speed;
+    int n = 0;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      test::StackSim sim("task03_visual_give.yaml", PersonaChoice::kNaive, seed, params);
+      while (sim.world.now() < 10.0 && !sim.stack.perception().started_at()) sim.tick();
+      const auto started = sim.stack.perception().started_at();
+      const Seconds stop = sim.world.human().truth().stop_time;
+      EXPECT_TRUE(started) << "seed " << seed;
+      EXPECT_GE(stop, 0) << "seed " << seed << ": the person stopped";
+      if (!started) continue;
+      EXPECT_GE(*started, stop - 0.5) << "seed " << seed << ": not while walking on";
+      if (*started <= stop + 0.3) ++n;
+    }
+    return n;
+  };
+  EXPECT_EQ(in_time(Params{}.perception.start_standing_speed), 6) << "the default: within 0.3 s of the halt";
+  EXPECT_LE(in_time(0.15), 3) << "waiting for the person to stand";
+}
+
 // The gestures in the whole handover: when the robot gives, its free arm presents below the
 // object during the reach and is back in its neutral pose at the end; when it receives, the hand
 // makes its grab in the air during the reach; the approach ends with the readiness motion.

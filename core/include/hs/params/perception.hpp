@@ -118,6 +118,7 @@ struct PerceptionParams {
   SelfFilterParams self_filter;
   double start_distance = 1.2;           // [m] tracking starts when the person comes this close (HANDOVER.md §2)
   double start_standing_distance = 2.0;  // [m] or stands still within this distance
+  double start_standing_speed = 0.4;     // [m/s] "still": the person track slower than this (slowing to a stop)
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -125,6 +126,8 @@ struct PerceptionParams {
                          .doc = "hand tracking starts when the person comes this close"});
     v(s.start_standing_distance, {.name = "start_standing_distance", .unit = "m", .min = 0.3, .max = 5, .live = true,
                                   .doc = "or stands still within this distance"});
+    v(s.start_standing_speed, {.name = "start_standing_speed", .unit = "m/s", .min = 0, .max = 2, .live = true,
+                               .doc = "standing still: the person track slower than this, i.e. slowing to a stop"});
     v.group("tracker", s.tracker);
     v.group("self_filter", s.self_filter);
   }
