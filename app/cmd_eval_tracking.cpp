@@ -11,6 +11,7 @@
 
 #include "hs/perception/hand_tracker.hpp"
 #include "hs/sim/world.hpp"
+#include "hs/stack/perception_stage.hpp"
 #include "hs/stack/scene_builder.hpp"
 #include "hs/viz/plot.hpp"
 
@@ -80,9 +81,9 @@ TrialRecord run_trial(const RobotModel& model, const Params& params, const Trial
     tracker.set_robot(links, carried);
     for (const auto& p : b.people) {
       tracker.set_person(Vec3(p.position.x(), p.position.y(), 1.2));
-      // the behaviour's trigger: the person within 1.2 m, or standing still in front of the robot
+      // the perception stage's trigger (the robot's torso stands at x 0.44 m in the scripted world)
       const double d = (p.position - Eigen::Vector2d(0.44, 0.0)).norm();
-      if (!started && (d <= 1.2 || (d < 2.0 && p.velocity.norm() < 0.15 && now > 0.5))) {
+      if (!started && tracking_should_start(params.perception, d, p.velocity.norm(), now)) {
         tracker.start(now);
         started = true;
         rec.start = now;

@@ -2,6 +2,12 @@
 
 namespace hs {
 
+bool tracking_should_start(const PerceptionParams& p, double distance, double speed, Seconds now) {
+  // a person slowing to a stop short of start_distance: the tracking starts as they come to a
+  // halt, not once the track's lagging velocity says they stand, by which time the reach is on
+  return distance <= p.start_distance || (distance < p.start_standing_distance && speed < p.start_standing_speed && now > 0.5);
+}
+
 PerceptionStage::PerceptionStage(const RobotModel& model, const Params& params)
     : model_(model), params_(params), builder_(model, params), tracker_(model, params) {}
 
@@ -33,12 +39,7 @@ void PerceptionStage::consume(const SensorBatch& batch, Seconds now, const std::
     tracker_.set_person(Vec3(p.position.x(), p.position.y(), robot.z()));
     const double d = (p.position - robot.head<2>()).norm();
     person_distance_ = d;
-    const double start_d = params_.perception.start_distance;
-    // a person slowing to a stop short of start_distance: the tracking starts as they come to a
-    // halt, not once the track's lagging velocity says they stand, by which time the reach is on
-    const bool standing = d < params_.perception.start_standing_distance &&
-                          p.velocity.norm() < params_.perception.start_standing_speed && now > 0.5;
-    if (auto_start_ && !started_at_ && (d <= start_d || standing)) start(now);
+    if (auto_start_ && !started_at_ && tracking_should_start(params_.perception, d, p.velocity.norm(), now)) start(now);
   }
   for (const auto& s : batch.skeletons) tracker_.add_keypoints(s, builder_.camera_pose());
   for (const auto& c : batch.clouds) tracker_.add_cloud(c, now);

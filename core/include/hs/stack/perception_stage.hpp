@@ -2,7 +2,7 @@
 // clouds, keypoints with the camera pose of their image, the robot's own links and carried object
 // for the self-filter, the laser track of the person) and starts it when the person comes close.
 // The behaviour (core/behavior) will decide when to start; until it exists the stage starts on its
-// own by the thesis's rule: the person within 1.2 m (or standing still in front of the robot).
+// own by the thesis's rule: the person within 1.2 m (or coming to a halt in front of the robot).
 #pragma once
 
 #include "hs/common/scene.hpp"
@@ -12,6 +12,11 @@
 #include <optional>
 
 namespace hs {
+
+/// The rule that starts the hand tracking: the person (laser track, `distance` from the robot's
+/// torso on the floor, moving at `speed`) within start_distance, or slowing to a stop within
+/// start_standing_distance. Not in the first half second, while the track's velocity settles.
+bool tracking_should_start(const PerceptionParams& p, double distance, double speed, Seconds now);
 
 class PerceptionStage {
  public:
