@@ -202,7 +202,9 @@ TEST(TrackingStart, APersonStoppingShortOfTheStartDistanceIsTrackedAsTheyHalt) {
     int n = 0;
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       test::StackSim sim("task03_visual_give.yaml", PersonaChoice::kNaive, seed, params);
-      while (sim.world.now() < 10.0 && !sim.stack.perception().started_at()) sim.tick();
+      // until both happened: the tracking may start while the person slows down
+      while (sim.world.now() < 10.0 && (!sim.stack.perception().started_at() || sim.world.human().truth().stop_time < 0))
+        sim.tick();
       const auto started = sim.stack.perception().started_at();
       const Seconds stop = sim.world.human().truth().stop_time;
       EXPECT_TRUE(started) << "seed " << seed;
