@@ -4,7 +4,8 @@ namespace hs {
 
 bool tracking_should_start(const PerceptionParams& p, double distance, double speed, Seconds now) {
   // a person slowing to a stop short of start_distance: the tracking starts as they come to a
-  // halt, not once the track's lagging velocity says they stand, by which time the reach is on
+  // halt, not once the track's noisy velocity happens to read them standing, by which time the
+  // reach may be on
   const bool halting = distance < p.start_standing_distance && speed < p.start_standing_speed && now > 0.5;
   return distance <= p.start_distance || halting;
 }

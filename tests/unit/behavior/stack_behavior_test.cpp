@@ -189,8 +189,8 @@ TEST(PresentedHand, AHandHeldOutRightAtTheExtentIsAnOffer) {
 
 // A person who stops short of perception.start_distance (here 1.45 m) may reach as soon as they
 // come to a halt. The tracking starts as they slow below start_standing_speed, so it is on when
-// they stop. (Waiting for the lagging person track to fall below 0.15 m/s, as until stop 29, it
-// came 0.4-1 s after the stop: eval-otp's reaches then had no prediction at their start, 10-25 %
+// they stop. (Waiting for the noisy person track's speed to fall below 0.15 m/s, as until stop 29,
+// it came 0.4-1 s after the stop: eval-otp's reaches then had no prediction at their start, 10-25 %
 // into the reach.)
 TEST(TrackingStart, APersonStoppingShortOfTheStartDistanceIsTrackedAsTheyHalt) {
   const auto in_time = [](double standing_speed) {
