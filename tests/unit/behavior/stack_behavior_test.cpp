@@ -203,8 +203,8 @@ TEST(TrackingStart, APersonStoppingShortOfTheStartDistanceIsTrackedAsTheyHalt) {
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       test::StackSim sim("task03_visual_give.yaml", PersonaChoice::kNaive, seed, params);
       // until both happened: the tracking may start while the person slows down
-      while (sim.world.now() < 10.0 && (!sim.stack.perception().started_at() || sim.world.human().truth().stop_time < 0))
-        sim.tick();
+      const auto both = [&] { return sim.stack.perception().started_at() && sim.world.human().truth().stop_time >= 0; };
+      while (sim.world.now() < 10.0 && !both()) sim.tick();
       const auto started = sim.stack.perception().started_at();
       const Seconds stop = sim.world.human().truth().stop_time;
       EXPECT_TRUE(started) << "seed " << seed;
