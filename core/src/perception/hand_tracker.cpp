@@ -48,6 +48,7 @@ void HandTracker::start(Seconds now) {
   frames_lost_ = 0;
   history_.clear();
   track_history_.clear();
+  segment_starts_.clear();
   recent_.clear();
   drift_count_ = 0;
 }
@@ -156,6 +157,7 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
   result_.state = TrackState::kTracking;
   result_.confidence = 0.5;
   misses_ = 0;
+  anew_ = true;
   history_.clear();
   // the depth frames since the keypoints' image are processed to catch up
   while (!queue_.empty() && queue_.front()->stamp < d.stamp) queue_.pop_front();
@@ -164,13 +166,19 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
 }
 
 std::optional<Vec3> HandTracker::position_at(Seconds stamp) const {
-  if (track_history_.empty() || stamp < track_history_.front().first || stamp > track_history_.back().first)
-    return std::nullopt;
+  if (track_history_.empty() || stamp < track_history_.front().first) return std::nullopt;
+  // a track that holds its place (no believable hand near it) is still where it was last seen
+  if (stamp > track_history_.back().first)
+    return misses_ > 0 ? std::optional<Vec3>(track_history_.back().second) : std::nullopt;
   for (std::size_t i = 1; i < track_history_.size(); ++i) {
     const auto& [t1, p1] = track_history_[i];
     if (t1 < stamp) continue;
     const auto& [t0, p0] = track_history_[i - 1];
-    if (t1 - t0 > 0.2) return std::nullopt;  // a gap in the track
+    if (t1 - t0 > kHistoryGap) {
+      // a gap: it held its place at p0, unless it was lost and began anew at t1
+      if (std::find(segment_starts_.begin(), segment_starts_.end(), t1) != segment_starts_.end()) return std::nullopt;
+      return p0;
+    }
     const double w = t1 > t0 ? (stamp - t0) / (t1 - t0) : 1.0;
     return p0 + (p1 - p0) * w;
   }
@@ -187,6 +195,7 @@ void HandTracker::restart_from(const Vec3& position, Seconds stamp, Side side) {
   drift_count_ = 0;
   history_.clear();
   track_history_.clear();
+  segment_starts_.clear();
   // re-track the frames taken since
   queue_.clear();
   for (const auto& c : recent_)
@@ -252,7 +261,10 @@ void HandTracker::accept(const Vec3& surface, int boundary, const PointCloud& cl
   misses_ = 0;
   history_.push_back(position);
   track_history_.emplace_back(cloud.stamp, position);
+  if (fresh || anew_) segment_starts_.push_back(cloud.stamp);
+  anew_ = false;
   while (!track_history_.empty() && cloud.stamp - track_history_.front().first > p.rewind + 0.5) track_history_.pop_front();
+  while (!segment_starts_.empty() && segment_starts_.front() < track_history_.front().first) segment_starts_.pop_front();
   while (history_.size() > 45) history_.pop_front();
   (void)now;
 }

@@ -206,6 +206,41 @@ TEST(HandTracker, RecoversAfterAnOcclusion) {
   EXPECT_LE(recovered_at - 38, 2 * rig.p.perception.tracker.recovery_every);
 }
 
+TEST(HandTracker, KeypointsRestartATrackThatHoldsItsPlace) {
+  // The hand leaves faster than a hand moves (a track left on the thigh as the reach sets off, in
+  // the simulator): the track holds its place, frame after frame without a believable hand, and the
+  // keypoints -- 0.1 s late -- show the hand elsewhere. They restart it before it is lost.
+  Rig rig;
+  const Vec3 before(1.2, 0.1, 0.95), after(1.05, -0.25, 1.0);  // the arm, too, away from the old place
+  const auto& p = rig.p.perception.tracker;
+  rig.tracker.start(0.0);
+  rig.tracker.add_keypoints(rig.keypoint_at(before, 0.0), rig.robot.camera);
+  constexpr int kMove = 15, kLatency = 3;
+  int first_on_after = -1;
+  for (int k = 0; k < 40; ++k) {
+    rig.t = k / 30.0;
+    const Vec3 hand = k < kMove ? before : after;
+    std::vector<RayPrimitive> prims;
+    add_hand(prims, hand, hand + Vec3(0.3, 0.05, -0.12));
+    if (k >= kLatency) {
+      const double stamp = (k - kLatency) / 30.0;
+      rig.tracker.add_keypoints(rig.keypoint_at(k - kLatency < kMove ? before : after, stamp), rig.robot.camera);
+    }
+    rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
+    const auto& r = rig.tracker.result();
+    ASSERT_EQ(r.state, TrackState::kTracking) << "frame " << k << ": restarted before it is lost";
+    if (k < kMove) {
+      EXPECT_EQ(r.restarts, 0) << "keypoints that agree restart nothing";
+    }
+    if (first_on_after < 0 && (r.position - after).norm() < 0.06) first_on_after = k;
+  }
+  EXPECT_GE(rig.tracker.result().restarts, 1);
+  ASSERT_GE(first_on_after, 0);
+  // the first disagreeing image arrives kLatency frames after the move; drift_detections of them restart
+  EXPECT_LE(first_on_after, kMove + kLatency + p.drift_detections) << "well before max_misses (" << p.max_misses << ")";
+  EXPECT_LT(kMove + kLatency + p.drift_detections, kMove + p.max_misses);
+}
+
 TEST(HandTracker, CatchUpQueueDrainsAfterADelayedInitialisation) {
   Rig rig;
   const Vec3 palm(1.2, 0.1, 0.95);

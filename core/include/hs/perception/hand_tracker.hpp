@@ -102,7 +102,8 @@ class HandTracker {
   bool within_arm_reach(const Vec3& position, Seconds stamp) const;
   /// The arm's length (shoulder to hand keypoint along the limb), median of the recent detections.
   std::optional<double> arm_length(Side side) const { return arm_[static_cast<std::size_t>(side)]; }
-  /// Where the track was at `stamp` (interpolated), if it was tracking then.
+  /// Where the track was at `stamp` (interpolated; where it held its place through a gap or since its
+  /// newest estimate), if it was tracking then.
   std::optional<Vec3> position_at(Seconds stamp) const;
 
   const RobotModel& model_;
@@ -129,6 +130,9 @@ class HandTracker {
   Seconds switch_checked_ = -1;
   std::deque<CloudPtr> recent_;                        // processed frames, for re-tracking
   std::deque<std::pair<Seconds, Vec3>> track_history_;  // (capture stamp, position)
+  std::deque<Seconds> segment_starts_;  // stamps in track_history_ where the track began anew (lost before)
+  bool anew_ = false;                   // the next estimate begins anew (initialised from keypoints)
+  static constexpr double kHistoryGap = 0.2;  // [s] longer between two estimates: the track held its place or was lost
   int drift_count_ = 0;
 };
 
