@@ -141,6 +141,8 @@ perception:
   tracker:
     backend: "organized"  # organised-cloud pipeline or PCL's generic one (one of: organized pcl)
     hand: "auto"  # hand picked at initialisation (one of: auto right left) (live)
+    pick_margin: 0.1  # auto: at the initialisation the left hand only when this much nearer the robot than the right [m] range 0..1 (live)
+    switch_margin: 0.15  # auto: the track switches to the other hand once it is this much nearer the robot [m] range 0..1 (live)
     crop_radius: 0.15  # first crop radius r [m] range 0.03..0.5 (live)
     inner_radius: 0.1  # second crop radius [m] range 0.02..0.5 (live)
     mean_shift_radius: 0.06  # mean-shift radius d_ms (eq 8.1) [m] range 0.01..0.3 (live)

@@ -107,7 +107,7 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
     if (p.hand == TrackedHand::kAuto && mine_ok && other_ok) {
       const double dm = (camera_pose * mine.position - robot_torso_).head<2>().norm();
       const double dother = (camera_pose * other.position - robot_torso_).head<2>().norm();
-      if (dother + 0.15 < dm) {
+      if (dother + p.switch_margin < dm) {
         ++result_.hand_switches;
         restart_from(camera_pose * other.position, d.stamp, result_.hand == Side::kRight ? Side::kLeft : Side::kRight);
         return;
@@ -139,10 +139,12 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
       if (r.confidence <= 0 && l.confidence <= 0) return;
       if (r.confidence <= 0) side = Side::kLeft;
       else if (l.confidence > 0) {
-        // the hand nearer the robot (the one that is held out)
+        // the hand nearer the robot (the one that is held out); two hands hanging at the sides
+        // differ by the keypoints' noise: then the right one, as most people's (the switch above
+        // follows a left hand once it is held out)
         const double dr = (camera_pose * r.position - robot_torso_).head<2>().norm();
         const double dl = (camera_pose * l.position - robot_torso_).head<2>().norm();
-        side = dl + 0.03 < dr ? Side::kLeft : Side::kRight;
+        side = dl + params_.perception.tracker.pick_margin < dr ? Side::kLeft : Side::kRight;
       }
       break;
     }

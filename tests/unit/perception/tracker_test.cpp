@@ -241,6 +241,26 @@ TEST(HandTracker, KeypointsRestartATrackThatHoldsItsPlace) {
   EXPECT_LT(kMove + kLatency + p.drift_detections, kMove + p.max_misses);
 }
 
+TEST(HandTracker, TwoHandsAtTheSidesStartOnTheRightOneAndALeftHandHeldOutOnTheLeft) {
+  // both hands hang at the sides, the left one 5 cm nearer the robot (the keypoints' noise, or a
+  // person standing a little off to one side): the right one; a left hand held out: the left one
+  const auto picked = [](const Vec3& right, const Vec3& left) {
+    Rig rig;
+    rig.tracker.start(0.0);
+    SkeletonDetection d;
+    d[Keypoint::kRightHand].position = rig.robot.camera.inverse() * right;
+    d[Keypoint::kRightHand].confidence = 0.9f;
+    d[Keypoint::kLeftHand].position = rig.robot.camera.inverse() * left;
+    d[Keypoint::kLeftHand].confidence = 0.9f;
+    rig.tracker.add_keypoints(d, rig.robot.camera);
+    EXPECT_EQ(rig.tracker.result().state, TrackState::kTracking);
+    return rig.tracker.result().hand;
+  };
+  EXPECT_EQ(picked(Vec3(1.5, 0.2, 0.75), Vec3(1.45, -0.2, 0.75)), Side::kRight);
+  EXPECT_EQ(picked(Vec3(1.5, 0.2, 0.75), Vec3(1.3, -0.15, 0.9)), Side::kLeft);
+  EXPECT_EQ(picked(Vec3(1.3, 0.15, 0.9), Vec3(1.5, -0.2, 0.75)), Side::kRight);
+}
+
 TEST(HandTracker, CatchUpQueueDrainsAfterADelayedInitialisation) {
   Rig rig;
   const Vec3 palm(1.2, 0.1, 0.95);

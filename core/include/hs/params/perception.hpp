@@ -37,6 +37,8 @@ struct SelfFilterParams {
 struct HandTrackerParams {
   TrackerBackend backend = TrackerBackend::kOrganized;  // organised-cloud pipeline or PCL's generic one
   TrackedHand hand = TrackedHand::kAuto;  // which hand the keypoint initialisation picks
+  double pick_margin = 0.10;    // [m] auto: the left hand only when this much nearer the robot than the right
+  double switch_margin = 0.15;  // [m] auto: switch to the other hand when it is this much nearer the robot
   double crop_radius = 0.15;       // [m] first crop around the predicted seed (r)
   double inner_radius = 0.10;      // [m] second crop, drops the boundary the first crop made
   double mean_shift_radius = 0.06;  // [m] d_ms of eq 8.1
@@ -68,6 +70,10 @@ struct HandTrackerParams {
   static void fields(S& s, V& v) {
     v(s.backend, {.name = "backend", .doc = "organised-cloud pipeline or PCL's generic one", .choices = kTrackerBackendNames});
     v(s.hand, {.name = "hand", .live = true, .doc = "hand picked at initialisation", .choices = kTrackedHandNames});
+    v(s.pick_margin, {.name = "pick_margin", .unit = "m", .min = 0, .max = 1, .live = true,
+                      .doc = "auto: at the initialisation the left hand only when this much nearer the robot than the right"});
+    v(s.switch_margin, {.name = "switch_margin", .unit = "m", .min = 0, .max = 1, .live = true,
+                        .doc = "auto: the track switches to the other hand once it is this much nearer the robot"});
     v(s.crop_radius, {.name = "crop_radius", .unit = "m", .min = 0.03, .max = 0.5, .live = true, .doc = "first crop radius r"});
     v(s.inner_radius, {.name = "inner_radius", .unit = "m", .min = 0.02, .max = 0.5, .live = true, .doc = "second crop radius"});
     v(s.mean_shift_radius, {.name = "mean_shift_radius", .unit = "m", .min = 0.01, .max = 0.3, .live = true,
