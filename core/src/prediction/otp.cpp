@@ -450,6 +450,7 @@ class PredictorBase : public OtpPredictor {
     static_.reset();
     initiated_.reset();
     body_.clear();
+    floor_.clear();
     locked_ = false;
   }
   void set_receiver(const ReceiverFrame& r) override {
@@ -462,6 +463,11 @@ class PredictorBase : public OtpPredictor {
     while (body_.size() > 2 && t - body_[1].t > 2.0) body_.pop_front();
   }
   void set_body_velocity(const Vec3& v) override { observer_.set_body_velocity(v); }
+  void set_floor_position(Seconds t, const Vec3& position) override {
+    if (!floor_.empty() && t <= floor_.back().first) return;
+    floor_.emplace_back(t, position);
+    while (floor_.size() > 2 && t - floor_[1].first > 2.0) floor_.pop_front();
+  }
   void initiate(Seconds t) override { initiated_ = t; }
   void set_params(const OtpParams& p) override {
     p_ = p;
@@ -489,8 +495,13 @@ class PredictorBase : public OtpPredictor {
     Vec3 away = at - receiver_.origin;
     away.z() = 0;
     away = away.norm() > 1e-6 ? Vec3(away.normalized()) : receiver_.forward();
+    std::optional<Vec3> floor;
+    for (const auto& [tf, position] : floor_) {
+      if (tf > t + 1e-9 && floor) break;
+      floor = position;
+    }
     return static_otp(receiver_, at, wrist ? *wrist : at,
-                      torso ? *torso : Vec3(at + 0.25 * away + Vec3(0, 0, 0.35)), p_);
+                      torso ? *torso : Vec3(at + 0.25 * away + Vec3(0, 0, 0.35)), p_, floor);
   }
   // The static OTP: following the posture while the handover is on and the reach not yet, fixed at
   // the reach onset from the start point h0 and the body as it was at t0.
@@ -516,6 +527,7 @@ class PredictorBase : public OtpPredictor {
   ReceiverFrame receiver_;
   ReachObserver observer_;
   std::deque<Body> body_;
+  std::deque<std::pair<Seconds, Vec3>> floor_;  // where the person stood (set_floor_position)
   std::optional<Vec3> static_;
   std::optional<Seconds> initiated_;
   bool locked_ = false;
@@ -666,28 +678,37 @@ void WalkingVelocity::add(Seconds t, const Vec3& position) {
   while (!samples_.empty() && samples_.front().first < t - window_) samples_.pop_front();
 }
 
-Vec3 WalkingVelocity::velocity() const {
-  if (samples_.size() < 3) return Vec3::Zero();
+WalkingVelocity::Line WalkingVelocity::line() const {
   double st = 0;
   Vec3 sp = Vec3::Zero();
   for (const auto& [t, p] : samples_) {
     st += t;
     sp += p;
   }
-  const double n = static_cast<double>(samples_.size()), tm = st / n;
-  const Vec3 pm = sp / n;
+  const double n = static_cast<double>(samples_.size());
+  Line out{st / n, sp / n, Vec3::Zero()};
   double stt = 0;
   Vec3 stp = Vec3::Zero();
   for (const auto& [t, p] : samples_) {
-    stt += (t - tm) * (t - tm);
-    stp += (t - tm) * (p - pm);
+    stt += (t - out.t) * (t - out.t);
+    stp += (t - out.t) * (p - out.p);
   }
-  if (stt < 1e-9) return Vec3::Zero();
-  const Vec3 v = stp / stt;
-  return v.norm() < min_speed_ ? Vec3::Zero() : v;
+  if (stt >= 1e-9) out.v = stp / stt;
+  if (out.v.norm() < min_speed_) out.v = Vec3::Zero();
+  return out;
 }
 
-Vec3 static_otp(const ReceiverFrame& r, const Vec3& hand, const Vec3& wrist, const Vec3& torso, const OtpParams& p) {
+Vec3 WalkingVelocity::velocity() const { return samples_.size() < 3 ? Vec3::Zero() : line().v; }
+
+std::optional<Vec3> WalkingVelocity::position() const {
+  if (samples_.empty()) return std::nullopt;
+  if (samples_.size() < 3) return samples_.back().second;
+  const Line l = line();
+  return Vec3(l.p + l.v * (samples_.back().first - l.t));
+}
+
+Vec3 static_otp(const ReceiverFrame& r, const Vec3& hand, const Vec3& wrist, const Vec3& torso, const OtpParams& p,
+                const std::optional<Vec3>& floor) {
   const Vec3 f = r.forward(), l = r.left();
   const auto distance = [&](const Vec3& x) { return (x - r.origin).dot(f); };
   const auto offset = [&](const Vec3& x) { return (x - r.origin).dot(l); };
@@ -695,8 +716,10 @@ Vec3 static_otp(const ReceiverFrame& r, const Vec3& hand, const Vec3& wrist, con
   // people hand over outside the partner's intimate space (Hall: 0.46 m): one who stands close
   // holds the object nearer the own body rather than at the midpoint
   // and one who stands far off holds it out at arm's length (and a lean), not at the midpoint
-  double dist = p.distance_factor * distance(p.distance_from == OtpDistanceFrom::kHand ? hand : torso);
-  if (p.arm_reach > 0) dist = std::max(dist, distance(torso) - p.arm_reach);
+  // where the person stands: a lean into the reach brings the torso forward, not the person's place
+  const Vec3& body = floor && p.distance_from == OtpDistanceFrom::kBody ? *floor : torso;
+  double dist = p.distance_factor * distance(p.distance_from == OtpDistanceFrom::kHand ? hand : body);
+  if (p.arm_reach > 0) dist = std::max(dist, distance(body) - p.arm_reach);
   dist = std::max(p.min_distance, dist);
   const double off = offset(hand) + (offset(torso) - offset(wrist)) + p.lateral_share * (offset(wrist) - offset(torso));
   Vec3 out = r.origin + f * dist + l * off;

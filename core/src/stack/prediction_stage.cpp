@@ -68,6 +68,7 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
   if (!batch.people.empty()) {
     for (const auto& p : batch.people) walking_.add(p.stamp, Vec3(p.position.x(), p.position.y(), 0.0));
     predictor_->set_body_velocity(walking_.velocity());
+    if (const auto floor = walking_.position()) predictor_->set_floor_position(batch.people.back().stamp, *floor);
   }
 
   for (const auto& [stamp, position] : tracker.track_history()) {

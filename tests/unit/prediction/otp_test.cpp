@@ -90,6 +90,50 @@ TEST(OtpPrediction, AStaticOtpStaysOutsideTheReceiversIntimateSpace) {
   EXPECT_NEAR(static_otp(r, Vec3(1.6, 0.2, 0.9), wrist, very_far_torso, p).x() - 0.44, 0.44 * 1.8, 1e-12);
 }
 
+// A person standing far off leans into the reach: the torso keypoint comes 0.1 m forward, but the
+// person does not hand over further in front of where they stand. The static OTP's distance comes
+// from the person track on the floor; the torso stands in where there is none.
+TEST(OtpPrediction, ALeanDoesNotBringTheStaticOtpForward) {
+  const ReceiverFrame r = robot();
+  OtpParams p;  // distance_from: body, arm_reach 0.8 m
+  const double d = 1.6;  // 0.44 of it would be 0.9 m in front of the person: the arm's bound holds it
+  const Vec3 floor(0.44 + d, 0.05, 0.0), upright(0.44 + d, 0.05, 1.25), leaning(0.44 + d - 0.1, 0.05, 1.22);
+  const Vec3 hand(0.44 + d - 0.2, 0.2, 0.9), wrist(0.44 + d - 0.18, 0.2, 0.95);
+  const double expected = d - p.arm_reach;
+  EXPECT_NEAR(static_otp(r, hand, wrist, leaning, p, floor).x() - 0.44, expected, 1e-12);
+  EXPECT_NEAR(static_otp(r, hand, wrist, upright, p).x() - 0.44, expected, 1e-12) << "no track: the torso";
+  EXPECT_NEAR(static_otp(r, hand, wrist, leaning, p).x() - 0.44, expected - 0.1, 1e-12) << "the lean, without";
+  p.distance_from = OtpDistanceFrom::kTorso;
+  EXPECT_NEAR(static_otp(r, hand, wrist, leaning, p, floor).x() - 0.44, expected - 0.1, 1e-12);
+  // nearer, the share: a lean moves a share of the torso's distance by 0.044 m
+  p.distance_from = OtpDistanceFrom::kBody;
+  const Vec3 near_floor(0.44 + 1.3, 0.05, 0.0), near_leaning(0.44 + 1.2, 0.05, 1.22);
+  EXPECT_NEAR(static_otp(r, hand, wrist, near_leaning, p, near_floor).x() - 0.44, 0.44 * 1.3, 1e-12);
+  EXPECT_NEAR(static_otp(r, hand, wrist, near_leaning, p).x() - 0.44, 0.44 * 1.2, 1e-12);
+
+  // through the predictor: the floor position as it was at the time the static OTP is taken for
+  auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+  pred->set_receiver(r);
+  pred->set_body(0.0, wrist, leaning);
+  pred->set_floor_position(0.0, floor);
+  pred->set_floor_position(0.5, floor - Vec3(0.3, 0, 0));  // the person steps in later
+  pred->initiate(0.0);
+  EXPECT_NEAR(pred->update(0.1, hand).static_otp->x() - 0.44, expected, 1e-9);
+  EXPECT_NEAR(pred->update(0.6, hand).static_otp->x() - 0.44, 0.44 * (d - 0.3), 1e-9);
+
+  // WalkingVelocity gives that position: the mean of a standing person's noisy track
+  WalkingVelocity walking(0.6, 0.2);
+  EXPECT_FALSE(walking.position());
+  Rng rng(5);
+  for (int k = 0; k < 7; ++k) walking.add(k * 0.1, floor + Vec3(rng.normal(0, 0.03), rng.normal(0, 0.03), 0.0));
+  ASSERT_TRUE(walking.position());
+  EXPECT_LT((*walking.position() - Vec3(floor.x(), floor.y(), 0.0)).norm(), 0.05);
+  // and of a walking one, where it is now (not where it was on average)
+  WalkingVelocity walk(0.6, 0.2);
+  for (int k = 0; k <= 6; ++k) walk.add(k * 0.1, Vec3(3.0 - 1.0 * k * 0.1, 0.0, 0.0));
+  EXPECT_NEAR(walk.position()->x(), 2.4, 1e-9);
+}
+
 // The tracker locked onto something else (the other hand): the wrist keypoint stands in for the
 // hand in eq 8.2 while the handover waits for the reach, and in the static OTP fixed at the onset.
 TEST(OtpPrediction, AHandFarFromItsWristKeypointIsNotTrustedForTheStaticOtp) {

@@ -9,10 +9,12 @@ enum class OtpMethod { kIntegrated, kCurrentHand, kConstantVelocity };
 inline constexpr std::string_view kOtpMethodNames[] = {"integrated", "current_hand", "constant_velocity"};
 
 /// What the static OTP's distance (eq 8.2) is a share of: the hand's distance from the receiver
-/// (the thesis), or the torso's (the same where the hand rests at the body, but not misled by a hand
-/// that is already held out, e.g. carrying the object in front).
-enum class OtpDistanceFrom { kHand, kTorso };
-inline constexpr std::string_view kOtpDistanceFromNames[] = {"hand", "torso"};
+/// (the thesis), the torso's (the same where the hand rests at the body, but not misled by a hand
+/// that is already held out, e.g. carrying the object in front), or the body's on the floor (the
+/// person track: a person leaning into the reach brings the torso keypoint forward, not the place
+/// they stand at; the torso stands in without a track).
+enum class OtpDistanceFrom { kHand, kTorso, kBody };
+inline constexpr std::string_view kOtpDistanceFromNames[] = {"hand", "torso", "body"};
 
 /// What eq 8.10's blend draws the dynamic OTP towards: the static OTP (the thesis), or the end point
 /// of the minimum-jerk fit with the static OTP as its prior (the maximum a posteriori end: early in
@@ -26,11 +28,11 @@ struct OtpParams {
   // static OTP (eq 8.2)
   double wrist_weight = 0.0;       // [1] height = wrist_weight * wrist height + torso_weight * torso height
   double torso_weight = 0.8;       // [1] (the thesis: 0.65 and 0.35)
-  double distance_factor = 0.44;   // [1] distance = f * hand (or torso) distance from the robot
-  OtpDistanceFrom distance_from = OtpDistanceFrom::kTorso;
+  double distance_factor = 0.44;   // [1] distance = f * hand (torso, body) distance from the robot
+  OtpDistanceFrom distance_from = OtpDistanceFrom::kBody;
   double lateral_share = 0.5;      // [1] offset moved this share of the wrist's side offset from the torso (0: eq 8.2)
   double min_distance = 0.5;       // [m] nor closer to the receiver than this: outside its intimate space (0: eq 8.2)
-  double arm_reach = 0.75;         // [m] nor further in front of the person's torso than an arm's length and a lean (0: eq 8.2)
+  double arm_reach = 0.8;          // [m] nor further in front of the person (torso, body) than an arm's length and a lean (0: eq 8.2)
   double hand_wrist_gap = 0.25;    // [m] a tracked hand this far from the wrist keypoint is on something else: the wrist stands in (0: never)
   // dynamic OTP (eqs 8.3-8.8)
   double default_duration = 1.24;  // [s] reach duration until the end-time updates
@@ -85,14 +87,14 @@ struct OtpParams {
     v(s.distance_factor, {.name = "distance_factor", .unit = "1", .min = 0, .max = 1, .live = true,
                           .doc = "static OTP distance: share of the hand's distance (eq 8.2)"});
     v(s.distance_from, {.name = "distance_from", .live = true,
-                        .doc = "static OTP distance as a share of the hand's (thesis) or the torso's distance",
+                        .doc = "static OTP distance as a share of the hand's (thesis), the torso's or the body's (person track) distance",
                         .choices = kOtpDistanceFromNames});
     v(s.lateral_share, {.name = "lateral_share", .unit = "1", .min = 0, .max = 1, .live = true,
                         .doc = "static OTP offset: share of the wrist's offset from the torso kept (0: eq 8.2)"});
     v(s.min_distance, {.name = "min_distance", .unit = "m", .min = 0, .max = 1.5, .live = true,
                        .doc = "static OTP distance: never closer to the receiver than this (0: eq 8.2)"});
     v(s.arm_reach, {.name = "arm_reach", .unit = "m", .min = 0, .max = 1.5, .live = true,
-                    .doc = "static OTP distance: never further in front of the person's torso than this (0: eq 8.2)"});
+                    .doc = "static OTP distance: never further in front of the person (torso or body) than this (0: eq 8.2)"});
     v(s.hand_wrist_gap, {.name = "hand_wrist_gap", .unit = "m", .min = 0, .max = 2, .live = true,
                          .doc = "static OTP: a tracked hand this far from the wrist keypoint is taken for a false lock, the wrist stands in (0: never)"});
     v(s.default_duration, {.name = "default_duration", .unit = "s", .min = 0.2, .max = 5, .live = true,

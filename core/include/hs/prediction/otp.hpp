@@ -2,7 +2,7 @@
 //
 //   static OTP      once, at the reach onset, from the hand, wrist and torso relative to the robot:
 //                   height = 0.65 wrist + 0.35 torso, distance = 0.4 hand distance (or, by
-//                   default, 0.4 torso distance: see OtpDistanceFrom),
+//                   default, 0.44 of where the person stands: see OtpDistanceFrom),
 //                   offset = hand offset + (torso offset - wrist offset)                 (eq 8.2)
 //   dynamic OTP     minimum jerk (Flash & Hogan) from the onset h0 at t0 and the hand h_c at t:
 //                   OTP_d = (h_c - h0) / (10 tau^3 - 15 tau^4 + 6 tau^5) + h0,
@@ -66,6 +66,9 @@ class OtpPredictor {
   virtual void set_body(Seconds t, const std::optional<Vec3>& wrist, const std::optional<Vec3>& torso) = 0;
   /// The giver's body velocity (walking), so that the reach onset is judged relative to the body.
   virtual void set_body_velocity(const Vec3& velocity) = 0;
+  /// Where the giver stands on the floor at time t (a person track, smoothed: WalkingVelocity), for
+  /// the static OTP's distance with `distance_from: body`; a lean does not move it.
+  virtual void set_floor_position(Seconds t, const Vec3& position) = 0;
   /// The handover begins now (the behaviour's trigger, before the reach): from here on the
   /// integrated OTP is the static OTP of the current posture until the reach onset fixes it.
   /// Without this call there is no prediction before the onset.
@@ -80,8 +83,9 @@ std::unique_ptr<OtpPredictor> make_otp_predictor(const OtpParams& params);
 std::unique_ptr<OtpPredictor> make_otp_predictor(OtpMethod method, const OtpParams& params);
 
 /// The static OTP of eq 8.2 from hand, wrist and torso (world frame) for this receiver.
+/// `floor`: where the person stands (distance_from: body), the torso standing in without one.
 Vec3 static_otp(const ReceiverFrame& receiver, const Vec3& hand, const Vec3& wrist, const Vec3& torso,
-                const OtpParams& params);
+                const OtpParams& params, const std::optional<Vec3>& floor = std::nullopt);
 
 /// The giver's walking velocity from a stream of floor positions (a person track, or the torso):
 /// the slope of a least-squares line through the positions of the last `window` seconds, zero below
@@ -100,8 +104,16 @@ class WalkingVelocity {
   void add(Seconds t, const Vec3& position);
   /// Horizontal velocity (z = 0) from the samples in the window; zero with fewer than three.
   Vec3 velocity() const;
+  /// Where the person is now: the line's value at the newest sample, or the window's mean while
+  /// standing (the velocity zero); nothing without samples.
+  std::optional<Vec3> position() const;
 
  private:
+  struct Line {
+    Seconds t;  // the samples' mean time
+    Vec3 p, v;  // position at that time, velocity (zero below min_speed)
+  };
+  Line line() const;  // least squares through the samples (at least one)
   double window_, min_speed_;
   std::deque<std::pair<Seconds, Vec3>> samples_;
 };
