@@ -330,6 +330,33 @@ TEST(Cli, PredictWritesOneRowPerInputRow) {
   EXPECT_NEAR(iz, 1.05, 0.01);
 }
 
+// A person standing far off (1.66 m from the receiver) who leans in: the torso marker 0.15 m in
+// front of the pelvis. With body columns the static OTP's distance comes from where the person
+// stands (prediction.otp.distance_from: body), an arm and a lean (arm_reach) in front of it.
+TEST(Cli, PredictTakesTheStaticOtpsDistanceFromTheBodyColumns) {
+  const std::string params = ::testing::TempDir() + "/otp_body.yaml";
+  {
+    std::ofstream f(params);
+    f << "prediction:\n  otp:\n    distance_from: body\n    arm_reach: 0.7\n";
+  }
+  const auto static_x = [&](const std::string& csv) {
+    const std::string out = ::testing::TempDir() + "/otp_body.csv";
+    const Outcome r = run("--params " + params + " predict --hands " + csv + " --robot-pose 0.44,0,0,0 --out " + out);
+    EXPECT_EQ(r.status, 0) << r.output;
+    const std::string text = read_file(out);
+    const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+    double t = 0, sx = 0;
+    char stage[16];
+    EXPECT_EQ(std::sscanf(last.c_str(), "%lf,%15[a-z],%lf", &t, stage, &sx), 3) << last;
+    return sx;
+  };
+  const double with_body = static_x(write_hands("hands_body.csv", ",torso_x,torso_y,torso_z,body_x,body_y",
+                                                ",1.95,0.0,1.3,2.1,0.0"));
+  const double torso_only = static_x(write_hands("hands_torso.csv", ",torso_x,torso_y,torso_z", ",1.95,0.0,1.3"));
+  EXPECT_NEAR(with_body, 2.1 - 0.7, 1e-6);
+  EXPECT_NEAR(torso_only, 1.95 - 0.7, 1e-6) << "without a body, the torso stands in";
+}
+
 TEST(Cli, PredictBadInputNamesTheLine) {
   const std::string out = ::testing::TempDir() + "/otp_bad.csv";
   const auto write = [](const std::string& name, const std::string& text) {
