@@ -496,8 +496,8 @@ class PredictorBase : public OtpPredictor {
     away.z() = 0;
     away = away.norm() > 1e-6 ? Vec3(away.normalized()) : receiver_.forward();
     std::optional<Vec3> floor;
-    for (const auto& [tf, position] : floor_) {
-      if (tf > t + 1e-9 && floor) break;
+    for (const auto& [seen, position] : floor_) {  // the newest seen by time t
+      if (seen > t + 1e-9 && floor) break;
       floor = position;
     }
     return static_otp(receiver_, at, wrist ? *wrist : at,
