@@ -31,7 +31,6 @@ void PredictionStage::begin(Seconds now, const PerceptionStage& perception) {
   initiated_ = false;
   presented_ = false;
   still_since_.reset();
-  out_since_.reset();
   latest_ = {};
   history_.clear();
   dynamic_history_.clear();
@@ -86,26 +85,15 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
       still_since_ = stamp;
       still_at_ = position;
     }
-    // out in front of where the person stands, towards the robot: a hand carrying the object at the
-    // hip (18 cm forward but as far to the side) is no offer. The person track is smoothed (its 3 cm
-    // of noise flickered a hand held at the extent in and out); once out, the hand stays out until it
-    // is presented_still back inside; and it must have been out as long as still: a hand resting just
-    // inside the extent that sets off on its reach crosses the line in its first centimetres, while
-    // it is still within presented_still of where it rested, and is no offer. A person standing
-    // close cannot hold the hand out that far without coming nearer the robot than people hand over
-    // (min_distance from its torso): a hand that near is out too.
+    const auto person = perception.person();
+    // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
+    // as far to the side) is no offer
     bool out = false;
-    if (const auto person = walking_.position()) {
-      const Eigen::Vector2d towards = receiver_.origin.head<2>() - person->head<2>();
-      const double ahead =
-          towards.norm() > 1e-6 ? (position.head<2>() - person->head<2>()).dot(towards.normalized()) : 0.0;
-      const double near = (position - receiver_.origin).dot(receiver_.forward());
-      out = ahead >= p.presented_extent || (near <= p.min_distance && ahead >= p.presented_still) ||
-            (out_since_ && ahead >= p.presented_extent - p.presented_still);
+    if (person) {
+      const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
+      out = towards.norm() > 1e-6 && (position.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
     }
-    if (!out) out_since_.reset();
-    else if (!out_since_) out_since_ = stamp;
-    presented_ = !latest_.reaching && out && stamp - std::max(*still_since_, *out_since_) >= p.presented_time;
+    presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
     if (presented_) latest_.integrated_otp = position;
     history_.push_back(latest_);
     if (latest_.dynamic_otp) {

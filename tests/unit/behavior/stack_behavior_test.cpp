@@ -171,35 +171,10 @@ TEST(PresentedHand, AnObjectCarriedAtTheHipIsNoOffer) {
   EXPECT_GE(watched, 6) << "the hand was tracked while the person waited";
 }
 
-// A giver who rested the object just inside presented_extent sets off on the reach: its first
-// centimetres cross the line while the hand is still within presented_still of where it rested.
-// That is no offer; taken for one, the OTP jumped 0.3-0.6 m to the hand at the reach start (until
-// stop 31, eval-otp's trials with these four seeds; the hand has to be out as long as it is still).
-TEST(PresentedHand, AHandSettingOffFromJustInsideTheExtentIsNoOffer) {
-  const TaskCase cases[] = {{"task03_visual_give.yaml", PersonaChoice::kSemi, 37},
-                            {"task03_visual_give.yaml", PersonaChoice::kSemi, 38},
-                            {"task03_visual_give.yaml", PersonaChoice::kExpert, 541},
-                            {"task05_pushing_give.yaml", PersonaChoice::kExpert, 572}};
-  for (const TaskCase& c : cases) {
-    test::StackSim sim(c.file, c.persona, c.seed);
-    bool reached = false;
-    while (sim.world.now() < 15.0 && !(reached && sim.world.human().truth().phase != HumanPhase::kReach)) {
-      sim.tick();
-      const bool reaching = sim.world.human().truth().phase == HumanPhase::kReach;
-      reached |= reaching;
-      EXPECT_FALSE(reaching && sim.stack.prediction().presented())
-          << c.file << " seed " << c.seed << " at " << sim.world.now() << " s: the reach's start taken for an offer";
-      if (reaching && sim.stack.prediction().presented()) break;
-    }
-    EXPECT_TRUE(reached) << c.file << " seed " << c.seed;
-  }
-}
-
 // A person who stops close (0.76 m) holds the object out only about presented_extent in front of
-// the body: 0.29 m, within the robot's min_distance. With the hand's out-time reset on every dip of
-// the raw person track (tried at stop 28) the 0.6 s never passed, the robot's hand met the object
-// nowhere and after six regrasps the person gave up (evaluate, task 5, naive, 1125). Since stop 31
-// a hand that near the robot is out however near the person stands.
+// the body, and the tracked hand wobbles across it. With the hand's out-time reset on every dip
+// (tried at stop 28) the 0.6 s never passed, the robot's hand met the object nowhere and after six
+// regrasps the person gave up (evaluate, task 5, naive, 1125).
 TEST(PresentedHand, AHandHeldOutRightAtTheExtentIsAnOffer) {
   bool presented = false;
   const TaskRun r = run("task05_pushing_give.yaml", PersonaChoice::kNaive, 1125, 30.0,

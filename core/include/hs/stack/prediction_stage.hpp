@@ -51,7 +51,6 @@ class PredictionStage {
   bool presented_ = false;
   std::optional<Seconds> still_since_;  ///< the tracked hand rests near still_at_ since
   Vec3 still_at_ = Vec3::Zero();
-  std::optional<Seconds> out_since_;  ///< the tracked hand is out in front since
   OtpPrediction latest_;
   std::vector<OtpPrediction> history_;
   std::deque<Vec3> dynamic_history_;
