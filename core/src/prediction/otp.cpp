@@ -36,6 +36,8 @@ class ReachObserver {
     above_ = 0;
     peak_speed_ = peak_acc_ = 0;
     max_speed_ = 0;
+    moving_until_ = -1e300;
+    last_jump_ = -1e300;
     min_acc_ = 0;
     speed_done_ = acc_done_ = dec_done_ = false;
     landmarks_.clear();
@@ -62,6 +64,8 @@ class ReachObserver {
     if (!samples_.empty() && t <= samples_.back().t) return;  // out of order: ignored
     if (!hand.allFinite()) return;
     const Vec3 body = samples_.empty() ? Vec3::Zero() : Vec3(samples_.back().body + body_velocity_ * (t - samples_.back().t));
+    // faster than a hand moves: the tracker jumped (caught up with the hand, or onto something else)
+    if (!samples_.empty() && (hand - samples_.back().p).norm() > p_.jump_speed * (t - samples_.back().t)) last_jump_ = t;
     samples_.push_back({t, hand, body});
     while (samples_.size() > 600) samples_.pop_front();
     fit_latest();
@@ -131,7 +135,10 @@ class ReachObserver {
                                                                   : Vec3::UnitX();
     c.speed = v_rel.dot(d);
     c.acc = c.a.dot(d);
-    if (c.t >= onset_->t) max_speed_ = std::max(max_speed_, c.speed);
+    // the peak the lock compares with is the hand's: not a tracker jump inside the fit's window
+    if (c.t >= onset_->t && last_jump_ < samples_[first].t) max_speed_ = std::max(max_speed_, c.speed);
+    // the window around c.t, up to the newest sample, shows the hand moving
+    if (p_.end_after_motion && c.speed >= p_.onset_speed) moving_until_ = samples_.back().t;
     centred_.push_back(c);
     while (centred_.size() > 300) centred_.pop_front();
     update_end_time();
@@ -171,6 +178,7 @@ class ReachObserver {
     // back among older samples (e.g. the tracker settling onto the hand when it began)
     onset_ = fit_onset(rest.t - p_.onset_search, std::min(start + p_.onset_search, samples_.back().t));
     first_onset_ = onset_->t;
+    if (p_.end_after_motion) moving_until_ = samples_.back().t;  // it moves at onset_speed now
     tf_ = onset_->t + p_.default_duration;
     centred_.erase(centred_.begin(), centred_.begin() + static_cast<std::ptrdiff_t>(k));
   }
@@ -231,6 +239,7 @@ class ReachObserver {
   struct SearchBox {
     Seconds t0_lo, t0_hi;
     double T_lo, T_hi;
+    Seconds end_lo = -1e300;  // the reach ends no earlier (t0 + T)
   };
   // Pattern search over (start, duration) inside `box` minimising fit_points from (t0, T) with
   // residual `best`: move to the best of the eight neighbours, halve the steps when none is better.
@@ -244,7 +253,8 @@ class ReachObserver {
         for (int j = -1; j <= 1; ++j) {
           const Seconds a = c0 + i * step_t0;
           const double b = cT + j * step_T;
-          if ((i == 0 && j == 0) || a < box.t0_lo || a > box.t0_hi || b < box.T_lo || b > box.T_hi) continue;
+          if ((i == 0 && j == 0) || a < box.t0_lo || a > box.t0_hi || b < box.T_lo || b > box.T_hi || a + b < box.end_lo)
+            continue;
           const double r = fit_points(a, b, from, nullptr, nullptr, with_prior);
           if (r < best) {
             best = r;
@@ -352,9 +362,10 @@ class ReachObserver {
     // move by onset_search, not wander back into the tracker's noise before the reach call by call
     const Seconds lo = first_onset_ - p_.onset_search, from = lo - 0.2;
     Seconds t0 = std::max(onset_->t, lo);
-    double T = tf_ - t0;
+    double T = std::max(tf_, moving_until_) - t0;
     double best = fit_points(t0, T, from, nullptr);
-    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration}, 0.02, 0.08, 1e-4);
+    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration, moving_until_}, 0.02,
+                   0.08, 1e-4);
     Vec3 h0 = onset_->p;
     fit_points(t0, T, from, &h0);
     onset_ = Sample{t0, h0};
@@ -372,10 +383,10 @@ class ReachObserver {
     if (!prior_ || posterior_done_ || now - onset_->t < p_.model_fit_after) return;
     const Seconds lo = first_onset_ - p_.onset_search, from = lo - 0.2;
     Seconds t0 = posterior_ ? posterior_->t0 : std::max(onset_->t, lo);
-    double T = posterior_ ? posterior_->duration : tf_ - t0;
+    double T = std::max(posterior_ ? posterior_->t0 + posterior_->duration : tf_, moving_until_) - t0;
     double best = fit_points(t0, T, from, nullptr, nullptr, true);
-    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration}, 0.02, 0.08, 1e-4,
-                   true);
+    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration, moving_until_}, 0.02,
+                   0.08, 1e-4, true);
     Vec3 h0, hf;
     if (fit_points(t0, T, from, &h0, &hf, true) > 1e29) return;
     posterior_ = Posterior{t0, T, h0, hf};
@@ -434,6 +445,8 @@ class ReachObserver {
   double peak_speed_ = 0, peak_acc_ = 0, min_acc_ = 0;
   double max_speed_ = 0;     // along the reach since the onset
   Seconds first_onset_ = 0;  // the reach start as first detected
+  Seconds moving_until_ = -1e300;  // the newest time the hand was seen moving along the reach
+  Seconds last_jump_ = -1e300;     // the newest sample that came faster than jump_speed
   std::size_t peak_speed_i_ = 0, peak_acc_i_ = 0, min_acc_i_ = 0;
   bool speed_done_ = false, acc_done_ = false, dec_done_ = false;
   std::vector<std::pair<double, Seconds>> landmarks_;  // (tau, time) of the extrema seen
@@ -573,9 +586,10 @@ class IntegratedPredictor final : public PredictorBase {
       const Vec3 blended = blend(*d, prior ? post->end : s, t, ts, tf);
       out.stage = OtpStage::kBlended;
       out.integrated_otp = blended;
-      // only once the hand slows down: a wrong, early end time must not pin the OTP on a hand that
-      // is still on its way
-      const bool slowing = observer_.speed() < std::max(p_.lock_speed_share * observer_.peak_speed(), p_.onset_rest_speed);
+      // only once the hand slows down, having been seen moving: a wrong, early end time must not pin
+      // the OTP on a hand that is still on its way, or that the tracker has not yet seen set off
+      const bool slowing = observer_.peak_speed() >= p_.onset_speed &&
+                           observer_.speed() < std::max(p_.lock_speed_share * observer_.peak_speed(), p_.onset_rest_speed);
       const bool close = (blended - hand).norm() < p_.lock_distance && tau >= p_.lock_min_tau;
       if (slowing && (close || tau >= p_.lock_tau)) {
         locked_ = true;

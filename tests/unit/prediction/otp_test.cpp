@@ -478,6 +478,44 @@ TEST(OtpPrediction, TheLockWaitsForTheHandToSlowDown) {
   EXPECT_LE(*locked_tau, slow + 0.12);  // the speed is the centre of a 7-sample fit: it lags
 }
 
+// A taker's empty hand leaves the thigh, and the tracker stays on the leg for the first 40 % of the
+// reach (the keypoints restart it ~0.35 s later); just before, it slid 4 cm down the leg. The model
+// fit then explained the few samples as a short reach already over: start and end 0.5 s apart, both
+// before the hand was even seen to move, and the integrated OTP locked to a hand a third of the way
+// (eval-otp, seed 1, trial 135). A reach has not ended while the hand is seen moving along it
+// (end_after_motion). And the tracker's catch-up, a 0.17 m step in one frame, is no peak speed of
+// the hand's (jump_speed): against it, the hand seemed to have slowed at once, and the OTP locked
+// at tau 0.63-0.71.
+TEST(OtpPrediction, AHandTheTrackerFollowsLateDoesNotEndTheReachEarly) {
+  IdealReach r;
+  r.a = Vec3(1.45, 0.2, 0.75);  // a taker: from the thigh, up and forward
+  r.b = Vec3(1.0, 0.1, 1.0);
+  r.duration = 1.37;
+  const OtpParams p;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Rng rng(seed);
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(robot());
+    pred->initiate(0.0);
+    std::optional<double> locked_tau;
+    bool ended_early = false;
+    for (int k = 0; k <= 120; ++k) {
+      const double t = k / r.rate, tau = (t - r.t0) / r.duration;
+      Vec3 seen = r.at(t);
+      if (tau < 0.4) seen = r.a + Vec3(0.0, 0.0, tau > -0.1 ? -0.04 * std::min(1.0, (tau + 0.1) / 0.1) : 0.0);
+      const OtpPrediction o = pred->update(t, seen + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.006);
+      if (o.stage == OtpStage::kLocked && !locked_tau) locked_tau = tau;
+      // from tau 0.45 to 0.75 the hand moves at 0.8-1.3 times its mean speed, and is tracked
+      if (o.reaching && tau > 0.45 && tau < 0.75 && o.t_end && *o.t_end < t) ended_early = true;
+    }
+    EXPECT_FALSE(ended_early) << "seed " << seed << ": the predicted end before the newest sample";
+    ASSERT_TRUE(locked_tau) << seed;
+    // once slower than lock_speed_share of its peak (tau 0.80), not of the catch-up's 5 m/s step
+    const double slow = 0.5 * (1.0 + std::sqrt(1.0 - std::sqrt(p.lock_speed_share)));
+    EXPECT_GE(*locked_tau, slow - 0.05) << "seed " << seed << ": locked to a hand still on its way";
+  }
+}
+
 TEST(OtpPrediction, TheReachStartStaysNearTheTruthOnNoisyData) {
   // the start may move by onset_search around its first estimate, never wander off into the noise
   // before the reach, and it converges on the truth

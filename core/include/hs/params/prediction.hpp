@@ -43,6 +43,7 @@ struct OtpParams {
   bool update_at_acceleration_peaks = true;  // eqs 8.6, 8.7 (with + t0)
   bool refit_onset = true;         // with two extrema seen: t0 and tf from both (not only from the onset)
   bool model_fit = true;           // refine start and end time by fitting the whole model to the reach so far
+  bool end_after_motion = true;    // the model fits end the reach no earlier than the hand was last seen moving
   double model_fit_after = 0.25;   // [s] after the onset
   double extremum_drop = 0.04;     // [1] a peak is taken once the signal fell this share below it
   // reach onset, judged relative to the walking body
@@ -67,6 +68,7 @@ struct OtpParams {
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
   double lock_speed_share = 0.4;   // [1] either lock waits until the hand slowed below this share of the reach's peak speed
+  double jump_speed = 3.0;         // [m/s] a tracked step faster than this is the tracker jumping, not the hand
   OtpFusion fusion = OtpFusion::kPrior;
   // fusion: prior. The spread of where people hand over around the static OTP, in the receiver's
   // axes, and of the tracked hand around the fitted minimum-jerk path (more than the tracker's
@@ -110,6 +112,8 @@ struct OtpParams {
     v(s.refit_onset, {.name = "refit_onset", .live = true, .doc = "with two extrema seen, t0 and tf from both"});
     v(s.model_fit, {.name = "model_fit", .live = true,
                     .doc = "refine start and end time by a least-squares fit of the minimum-jerk model"});
+    v(s.end_after_motion, {.name = "end_after_motion", .live = true,
+                           .doc = "the model fits end the reach no earlier than the hand was last seen moving along it (onset_speed)"});
     v(s.model_fit_after, {.name = "model_fit_after", .unit = "s", .min = 0, .max = 3, .live = true,
                           .doc = "the model fit starts this long after the onset"});
     v(s.extremum_drop, {.name = "extremum_drop", .unit = "1", .min = 0, .max = 0.5, .live = true,
@@ -147,6 +151,8 @@ struct OtpParams {
                    .doc = "and locks at the latest at this share of the reach"});
     v(s.lock_speed_share, {.name = "lock_speed_share", .unit = "1", .min = 0, .max = 1, .live = true,
                            .doc = "either lock waits until the hand slowed below this share of its peak speed"});
+    v(s.jump_speed, {.name = "jump_speed", .unit = "m/s", .min = 0.5, .max = 50, .live = true,
+                     .doc = "a tracked step faster than this is the tracker jumping: no peak speed for the lock"});
     v(s.fusion, {.name = "fusion", .live = true,
                  .doc = "eq 8.10 blends the dynamic OTP with the static one (blend), or with the minimum-jerk fit's end point, the static OTP its prior (prior)",
                  .choices = kOtpFusionNames});
