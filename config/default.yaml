@@ -205,6 +205,7 @@ prediction:
     onset_min_rise: 0.04  # minimum hand travel towards the robot for an onset [m] range 0..0.5 (live)
     presented_extent: 0.3  # a tracked hand this far in front of the person, towards the robot, held still, counts as the onset [m] range 0.05..2 (live)
     presented_still: 0.04  # a presented hand stays within this of where it came to rest [m] range 0.005..0.3 (live)
+    presented_at_rest: true  # presented_extent is judged at where the hand rests (its mean since it came to rest), not where it is now (live)
     presented_time: 0.6  # a hand held out and still this long counts as the onset [s] range 0.05..10 (live)
     onset_moving_rise: 0.1  # hand travel needed for an onset when the hand was never seen at rest [m] range 0..1 (live)
     usable_after: 0.35  # t_s - t_0: the integrated OTP stays static before (eq 8.10) [s] range 0..3 (live)

@@ -84,14 +84,21 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
     if (!still_since_ || (position - still_at_).norm() > p.presented_still) {
       still_since_ = stamp;
       still_at_ = position;
+      still_sum_.setZero();
+      still_n_ = 0;
     }
+    still_sum_ += position;
+    ++still_n_;
     const auto person = perception.person();
     // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
-    // as far to the side) is no offer
+    // as far to the side) is no offer. Judged where the hand rests (the mean since it came to
+    // rest), not where it is now: a hand resting just inside the extent that sets off crosses it
+    // while it has not yet moved presented_still.
     bool out = false;
     if (person) {
+      const Vec3 rest = p.presented_at_rest ? Vec3(still_sum_ / still_n_) : position;
       const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
-      out = towards.norm() > 1e-6 && (position.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
+      out = towards.norm() > 1e-6 && (rest.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
     }
     presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
     if (presented_) latest_.integrated_otp = position;

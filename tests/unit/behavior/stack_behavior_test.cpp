@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <tuple>
 
 namespace hs {
 namespace {
@@ -185,6 +186,32 @@ TEST(PresentedHand, AHandHeldOutRightAtTheExtentIsAnOffer) {
   SCOPED_TRACE(r.log());
   EXPECT_TRUE(presented);
   EXPECT_EQ(r.holder, ObjectHolder::kRobot);
+}
+
+// A giver who waits with the object just inside presented_extent and then reaches crosses the
+// extent while the hand has not yet moved presented_still (the first fifth of a minimum-jerk reach
+// covers 6 % of it): judged where the hand is now, that read as an offer, and the OTP jumped
+// 0.3-0.6 m to the hand and back as the reach set off (eval-otp, seed 1, task 3 semi 37; seeds
+// 500-, task 5 expert 572). Where the hand rests is judged instead.
+TEST(PresentedHand, AHandSettingOffFromJustInsideTheExtentIsNoOffer) {
+  const auto offers_as_it_sets_off = [](const char* task, PersonaChoice persona, std::uint64_t seed, bool at_rest) {
+    Params params;
+    params.prediction.otp.presented_at_rest = at_rest;
+    test::StackSim sim(task, persona, seed, params);
+    while (sim.world.now() < 15.0) {
+      sim.tick();
+      const Seconds start = sim.world.human().truth().reach_start;
+      if (start >= 0 && sim.world.now() > start + 0.5) return false;
+      if (start >= 0 && sim.stack.prediction().presented()) return true;
+    }
+    return false;
+  };
+  for (const auto& [task, persona, seed] : {std::tuple{"task03_visual_give.yaml", PersonaChoice::kSemi, 37},
+                                            std::tuple{"task05_pushing_give.yaml", PersonaChoice::kExpert, 572}}) {
+    EXPECT_FALSE(offers_as_it_sets_off(task, persona, seed, true)) << task << " " << seed;
+    // judged where the hand is, it was taken for an offer: the case is still the one it pins
+    EXPECT_TRUE(offers_as_it_sets_off(task, persona, seed, false)) << task << " " << seed;
+  }
 }
 
 // A person who stops short of perception.start_distance (here 1.45 m) may reach as soon as they

@@ -60,6 +60,7 @@ struct OtpParams {
   // its position as the OTP (the stack's prediction stage)
   double presented_extent = 0.3;   // [m] the tracked hand this far in front of the person track, towards the robot
   double presented_still = 0.04;   // [m] the hand stays within this of where it came to rest
+  bool presented_at_rest = true;   // judge presented_extent at where the hand rests, not where it is
   double presented_time = 0.6;     // [s] that long
   // integrated OTP (eqs 8.9, 8.10)
   double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
@@ -135,6 +136,8 @@ struct OtpParams {
                            .doc = "a tracked hand this far in front of the person, towards the robot, held still, counts as the onset"});
     v(s.presented_still, {.name = "presented_still", .unit = "m", .min = 0.005, .max = 0.3, .live = true,
                           .doc = "a presented hand stays within this of where it came to rest"});
+    v(s.presented_at_rest, {.name = "presented_at_rest", .live = true,
+                            .doc = "presented_extent is judged at where the hand rests (its mean since it came to rest), not where it is now"});
     v(s.presented_time, {.name = "presented_time", .unit = "s", .min = 0.05, .max = 10, .live = true,
                          .doc = "a hand held out and still this long counts as the onset"});
     v(s.onset_moving_rise, {.name = "onset_moving_rise", .unit = "m", .min = 0, .max = 1, .live = true,

@@ -51,6 +51,8 @@ class PredictionStage {
   bool presented_ = false;
   std::optional<Seconds> still_since_;  ///< the tracked hand rests near still_at_ since
   Vec3 still_at_ = Vec3::Zero();
+  Vec3 still_sum_ = Vec3::Zero();  ///< the samples since still_since_, summed: where the hand rests
+  int still_n_ = 0;
   OtpPrediction latest_;
   std::vector<OtpPrediction> history_;
   std::deque<Vec3> dynamic_history_;
