@@ -138,7 +138,7 @@ class ReachObserver {
     // the peak the lock compares with is the hand's: not a tracker jump inside the fit's window
     if (c.t >= onset_->t && last_jump_ < samples_[first].t) max_speed_ = std::max(max_speed_, c.speed);
     // the window around c.t, up to the newest sample, shows the hand moving
-    if (p_.end_after_motion && c.speed >= p_.onset_speed) moving_until_ = samples_.back().t;
+    if (c.speed >= p_.onset_speed) moving_until_ = samples_.back().t;
     centred_.push_back(c);
     while (centred_.size() > 300) centred_.pop_front();
     update_end_time();
@@ -178,7 +178,7 @@ class ReachObserver {
     // back among older samples (e.g. the tracker settling onto the hand when it began)
     onset_ = fit_onset(rest.t - p_.onset_search, std::min(start + p_.onset_search, samples_.back().t));
     first_onset_ = onset_->t;
-    if (p_.end_after_motion) moving_until_ = samples_.back().t;  // it moves at onset_speed now
+    moving_until_ = samples_.back().t;  // it moves at onset_speed now
     tf_ = onset_->t + p_.default_duration;
     centred_.erase(centred_.begin(), centred_.begin() + static_cast<std::ptrdiff_t>(k));
   }
@@ -351,6 +351,12 @@ class ReachObserver {
     return samples_.back().p;
   }
 
+  // Where the model fits search: the start from lo to now, a believable duration, and (end_after_motion)
+  // no end before the hand was last seen moving along the reach.
+  SearchBox model_box(Seconds lo, Seconds now) const {
+    return {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration, p_.end_after_motion ? moving_until_ : -1e300};
+  }
+
   // Least squares of the whole minimum-jerk model (start and end time, start and end point) to the
   // samples of this reach, by a pattern search from the current estimate: every sample counts, not
   // only the few around the extrema, so tracker noise averages out. Kept when it explains the
@@ -361,11 +367,11 @@ class ReachObserver {
     // the samples and the start's range are anchored at the first onset estimate: the start may
     // move by onset_search, not wander back into the tracker's noise before the reach call by call
     const Seconds lo = first_onset_ - p_.onset_search, from = lo - 0.2;
+    const SearchBox box = model_box(lo, now);
     Seconds t0 = std::max(onset_->t, lo);
-    double T = std::max(tf_, moving_until_) - t0;
+    double T = std::max(tf_, box.end_lo) - t0;
     double best = fit_points(t0, T, from, nullptr);
-    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration, moving_until_}, 0.02,
-                   0.08, 1e-4);
+    pattern_search(t0, T, best, from, box, 0.02, 0.08, 1e-4);
     Vec3 h0 = onset_->p;
     fit_points(t0, T, from, &h0);
     onset_ = Sample{t0, h0};
@@ -382,11 +388,11 @@ class ReachObserver {
     const Seconds now = samples_.back().t;
     if (!prior_ || posterior_done_ || now - onset_->t < p_.model_fit_after) return;
     const Seconds lo = first_onset_ - p_.onset_search, from = lo - 0.2;
+    const SearchBox box = model_box(lo, now);
     Seconds t0 = posterior_ ? posterior_->t0 : std::max(onset_->t, lo);
-    double T = std::max(posterior_ ? posterior_->t0 + posterior_->duration : tf_, moving_until_) - t0;
+    double T = std::max(posterior_ ? posterior_->t0 + posterior_->duration : tf_, box.end_lo) - t0;
     double best = fit_points(t0, T, from, nullptr, nullptr, true);
-    pattern_search(t0, T, best, from, {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration, moving_until_}, 0.02,
-                   0.08, 1e-4, true);
+    pattern_search(t0, T, best, from, box, 0.02, 0.08, 1e-4, true);
     Vec3 h0, hf;
     if (fit_points(t0, T, from, &h0, &hf, true) > 1e29) return;
     posterior_ = Posterior{t0, T, h0, hf};
