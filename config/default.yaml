@@ -215,6 +215,7 @@ prediction:
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)
     lock_speed_share: 0.4  # either lock waits until the hand slowed below this share of its peak speed range 0..1 (live)
     jump_speed: 3  # a tracked step faster than this is the tracker jumping: no peak speed for the lock [m/s] range 0.5..50 (live)
+    jump_restarts_onset: true  # before the reach onset, a jump discards the samples before it: they are another object's track, and no onset is found across the jump (live)
     fusion: "prior"  # eq 8.10 blends the dynamic OTP with the static one (blend), or with the minimum-jerk fit's end point, the static OTP its prior (prior) (one of: blend prior) (live)
     prior_along_sd: 0.09  # fusion prior: spread of the OTP around the static one along the receiver-person axis [m] range 0.005..2 (live)
     prior_across_sd: 0.08  # fusion prior: the same across the axis [m] range 0.005..2 (live)

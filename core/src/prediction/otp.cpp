@@ -65,7 +65,17 @@ class ReachObserver {
     if (!hand.allFinite()) return;
     const Vec3 body = samples_.empty() ? Vec3::Zero() : Vec3(samples_.back().body + body_velocity_ * (t - samples_.back().t));
     // faster than a hand moves: the tracker jumped (caught up with the hand, or onto something else)
-    if (!samples_.empty() && (hand - samples_.back().p).norm() > p_.jump_speed * (t - samples_.back().t)) last_jump_ = t;
+    if (!samples_.empty() && (hand - samples_.back().p).norm() > p_.jump_speed * (t - samples_.back().t)) {
+      last_jump_ = t;
+      // before the onset, what was tracked until now is another object's path (a shoulder, the head,
+      // the thigh the hand left): an onset must not be found in the step from it to the hand, nor
+      // dated back into it. The reach is looked for in the samples from here on.
+      if (p_.jump_restarts_onset && !onset_) {
+        samples_.clear();
+        centred_.clear();
+        above_ = 0;
+      }
+    }
     samples_.push_back({t, hand, body});
     while (samples_.size() > 600) samples_.pop_front();
     fit_latest();

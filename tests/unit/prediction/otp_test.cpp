@@ -516,6 +516,53 @@ TEST(OtpPrediction, AHandTheTrackerFollowsLateDoesNotEndTheReachEarly) {
   }
 }
 
+// A taker's hand leaves the thigh while the tracker sits on the shoulder above it, 0.45 m up; at a
+// third of the reach it jumps onto the hand. The step down and forward (0.5 m in one frame) looked
+// like a reach setting off from the shoulder: the onset was found in it and dated back into the
+// shoulder's samples, the fits explained both objects' samples as one reach, and the integrated
+// OTP was drawn 0.13-0.45 m off (eval-otp seed 1 trials 56, 77, 79; seeds 500- 57, 76). Before the
+// onset, a jump discards what was tracked until then (jump_restarts_onset).
+TEST(OtpPrediction, AJumpOntoTheHandBeforeTheOnsetIsNoReachFromWhereTheTrackerWas) {
+  IdealReach r;
+  r.a = Vec3(1.45, 0.2, 0.75);  // from the thigh, up and forward
+  r.b = Vec3(1.0, 0.1, 1.0);
+  r.duration = 1.37;
+  const Vec3 shoulder = r.a + Vec3(0.08, 0.0, 0.45);
+  const double jump_tau = 0.33;
+  const auto run = [&](bool restart, std::uint64_t seed, double* worst_start, double* worst_box) {
+    OtpParams p;
+    p.jump_restarts_onset = restart;
+    Rng rng(seed);
+    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
+    pred->set_receiver(robot());
+    pred->set_body(0.0, r.a, Vec3(1.75, 0.12, 1.3));
+    pred->initiate(0.0);
+    *worst_start = *worst_box = 0.0;
+    for (int k = 0; k <= 120; ++k) {
+      const double t = k / r.rate, tau = (t - r.t0) / r.duration;
+      const Vec3 seen = (tau < jump_tau ? shoulder : r.at(t)) + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.006;
+      const OtpPrediction o = pred->update(t, seen);
+      if (o.onset_point) *worst_start = std::max(*worst_start, (*o.onset_point - r.a).norm());
+      // how far outside the coarse box around the end (0.2 x 0.35 x 0.35 m, here axis-aligned)
+      if (o.integrated_otp && tau >= 0.0 && tau <= 1.0) {
+        const Vec3 e = (*o.integrated_otp - r.b).cwiseAbs() - Vec3(0.1, 0.175, 0.175);
+        *worst_box = std::max(*worst_box, e.maxCoeff());
+      }
+    }
+  };
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    double start = 0, box = 0, old_start = 0, old_box = 0;
+    run(true, seed, &start, &box);
+    run(false, seed, &old_start, &old_box);
+    // the reach starts on the hand's path (its first samples are a third of the way along) and the
+    // OTP stays inside the box; without the rule the start is the shoulder and the OTP leaves it
+    EXPECT_LT(start, 0.2) << "seed " << seed;
+    EXPECT_LE(box, 0.0) << "seed " << seed << ": outside the coarse box by " << box << " m";
+    EXPECT_GT(old_start, 0.3) << "seed " << seed << ": the scenario no longer shows the false onset";
+    EXPECT_GT(old_box, 0.05) << "seed " << seed;
+  }
+}
+
 TEST(OtpPrediction, TheReachStartStaysNearTheTruthOnNoisyData) {
   // the start may move by onset_search around its first estimate, never wander off into the noise
   // before the reach, and it converges on the truth

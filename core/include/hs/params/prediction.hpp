@@ -70,6 +70,7 @@ struct OtpParams {
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
   double lock_speed_share = 0.4;   // [1] either lock waits until the hand slowed below this share of the reach's peak speed
   double jump_speed = 3.0;         // [m/s] a tracked step faster than this is the tracker jumping, not the hand
+  bool jump_restarts_onset = true; // before the onset, a jump discards the samples before it (another object's track)
   OtpFusion fusion = OtpFusion::kPrior;
   // fusion: prior. The spread of where people hand over around the static OTP, in the receiver's
   // axes, and of the tracked hand around the fitted minimum-jerk path (more than the tracker's
@@ -156,6 +157,8 @@ struct OtpParams {
                            .doc = "either lock waits until the hand slowed below this share of its peak speed"});
     v(s.jump_speed, {.name = "jump_speed", .unit = "m/s", .min = 0.5, .max = 50, .live = true,
                      .doc = "a tracked step faster than this is the tracker jumping: no peak speed for the lock"});
+    v(s.jump_restarts_onset, {.name = "jump_restarts_onset", .live = true,
+                              .doc = "before the reach onset, a jump discards the samples before it: they are another object's track, and no onset is found across the jump"});
     v(s.fusion, {.name = "fusion", .live = true,
                  .doc = "eq 8.10 blends the dynamic OTP with the static one (blend), or with the minimum-jerk fit's end point, the static OTP its prior (prior)",
                  .choices = kOtpFusionNames});
