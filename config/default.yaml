@@ -194,7 +194,6 @@ prediction:
     refit_onset: true  # with two extrema seen, t0 and tf from both (live)
     model_fit: true  # refine start and end time by a least-squares fit of the minimum-jerk model (live)
     end_after_motion: true  # the model fits end the reach no earlier than the hand was last seen moving along it (onset_speed) (live)
-    reject_fit_at_end_bound: true  # a model fit whose end lies on end_after_motion's bound (the samples want a reach already over, the hand is seen moving) is not taken: the previous estimate stands (live)
     model_fit_after: 0.25  # the model fit starts this long after the onset [s] range 0..3 (live)
     extremum_drop: 0.04  # a peak is taken once the signal fell this share below it range 0..0.5 (live)
     body_velocity_window: 0.6  # walking velocity: least-squares line through the person track over this long [s] range 0.1..3 (live)

@@ -366,13 +366,6 @@ class ReachObserver {
   SearchBox model_box(Seconds lo, Seconds now) const {
     return {lo, now, 0.4 * p_.default_duration, 3.0 * p_.default_duration, p_.end_after_motion ? moving_until_ : -1e300};
   }
-  // A fit pressed against the box's end bound (reject_fit_at_end_bound): the samples want a reach
-  // that is already over, the hand was seen moving along it just now. The minimum-jerk model does
-  // not explain them (a reach ends at rest); the previous estimate stands. Such fits, with the
-  // start dated early, put tau at 1 on a hand a third of the way, and eq 8.8 returns the hand.
-  bool at_end_bound(const SearchBox& box, Seconds t0, double T) const {
-    return p_.reject_fit_at_end_bound && t0 + T <= box.end_lo + 1e-3;
-  }
 
   // Least squares of the whole minimum-jerk model (start and end time, start and end point) to the
   // samples of this reach, by a pattern search from the current estimate: every sample counts, not
@@ -389,7 +382,6 @@ class ReachObserver {
     double T = std::max(tf_, box.end_lo) - t0;
     double best = fit_points(t0, T, from, nullptr);
     pattern_search(t0, T, best, from, box, 0.02, 0.08, 1e-4);
-    if (at_end_bound(box, t0, T)) return;
     Vec3 h0 = onset_->p;
     fit_points(t0, T, from, &h0);
     onset_ = Sample{t0, h0};
@@ -411,7 +403,6 @@ class ReachObserver {
     double T = std::max(posterior_ ? posterior_->t0 + posterior_->duration : tf_, box.end_lo) - t0;
     double best = fit_points(t0, T, from, nullptr, nullptr, true);
     pattern_search(t0, T, best, from, box, 0.02, 0.08, 1e-4, true);
-    if (at_end_bound(box, t0, T)) return;
     Vec3 h0, hf;
     if (fit_points(t0, T, from, &h0, &hf, true) > 1e29) return;
     posterior_ = Posterior{t0, T, h0, hf};

@@ -6,9 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <string>
 #include <vector>
 
 namespace hs {
@@ -564,41 +561,6 @@ TEST(OtpPrediction, AJumpOntoTheHandBeforeTheOnsetIsNoReachFromWhereTheTrackerWa
     EXPECT_GT(old_start, 0.3) << "seed " << seed << ": the scenario no longer shows the false onset";
     EXPECT_GT(old_box, 0.05) << "seed " << seed;
   }
-}
-
-// A taker's tracked hand from the simulator (eval-otp seeds 500-, trial 81; the tracker's output,
-// t,hand_x,hand_y,hand_z as `predict` reads it; the robot at the origin facing +x). The reach runs
-// from 3.95 s to 5.00 s. A third of the way, the model fit dated the start 0.14 s early and ended
-// the reach right at the newest sample, on end_after_motion's bound, for three frames: tau 1 on a
-// hand at full speed, and the integrated OTP went 0.36 m to it and back. A fit on the bound is no
-// estimate (reject_fit_at_end_bound): the previous one stands.
-TEST(OtpPrediction, AFitEndingTheReachWhileTheHandMovesIsNotTaken) {
-  std::ifstream in(std::string(HS_TEST_DATA) + "/otp/taker_fit_at_end_bound.csv");
-  ASSERT_TRUE(in) << "tests/data/otp/taker_fit_at_end_bound.csv";
-  std::vector<std::pair<double, Vec3>> track;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    double t, x, y, z;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &x, &y, &z), 4) << line;
-    track.emplace_back(t, Vec3(x, y, z));
-  }
-  ASSERT_GT(track.size(), 60u);
-  const auto ended_at_now = [&](bool reject) {
-    OtpParams p;
-    p.reject_fit_at_end_bound = reject;
-    auto pred = make_otp_predictor(OtpMethod::kIntegrated, p);
-    pred->set_receiver({Vec3::Zero(), 0.0});
-    int frames = 0;
-    for (const auto& [t, hand] : track) {
-      const OtpPrediction o = pred->update(t, hand);
-      // the first 60 % of the reach: the hand is on its way
-      if (o.reaching && t < 4.6 && o.t_end && *o.t_end <= t + 1e-3) ++frames;
-    }
-    return frames;
-  };
-  EXPECT_EQ(ended_at_now(true), 0);
-  EXPECT_GE(ended_at_now(false), 2) << "the recorded track no longer shows the fit on the bound";
 }
 
 TEST(OtpPrediction, TheReachStartStaysNearTheTruthOnNoisyData) {

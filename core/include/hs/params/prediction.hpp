@@ -44,7 +44,6 @@ struct OtpParams {
   bool refit_onset = true;         // with two extrema seen: t0 and tf from both (not only from the onset)
   bool model_fit = true;           // refine start and end time by fitting the whole model to the reach so far
   bool end_after_motion = true;    // the model fits end the reach no earlier than the hand was last seen moving
-  bool reject_fit_at_end_bound = true;  // a model fit pressed against that bound is no estimate: the previous one stands
   double model_fit_after = 0.25;   // [s] after the onset
   double extremum_drop = 0.04;     // [1] a peak is taken once the signal fell this share below it
   // reach onset, judged relative to the walking body
@@ -117,8 +116,6 @@ struct OtpParams {
                     .doc = "refine start and end time by a least-squares fit of the minimum-jerk model"});
     v(s.end_after_motion, {.name = "end_after_motion", .live = true,
                            .doc = "the model fits end the reach no earlier than the hand was last seen moving along it (onset_speed)"});
-    v(s.reject_fit_at_end_bound, {.name = "reject_fit_at_end_bound", .live = true,
-                                  .doc = "a model fit whose end lies on end_after_motion's bound (the samples want a reach already over, the hand is seen moving) is not taken: the previous estimate stands"});
     v(s.model_fit_after, {.name = "model_fit_after", .unit = "s", .min = 0, .max = 3, .live = true,
                           .doc = "the model fit starts this long after the onset"});
     v(s.extremum_drop, {.name = "extremum_drop", .unit = "1", .min = 0, .max = 0.5, .live = true,
