@@ -214,6 +214,8 @@ prediction:
     lock_min_tau: 0.5  # the closeness lock waits for this share of the reach range 0..2 (live)
     lock_tau: 0.75  # and locks at the latest at this share of the reach range 0.3..2 (live)
     lock_speed_share: 0.4  # either lock waits until the hand slowed below this share of its peak speed range 0..1 (live)
+    hold_tau: 0.97  # a blend whose timing puts the reach this far through while the hand, at its newest sample, has not slowed below lock_speed_share of its peak (or was never seen moving) is contradicted by the hand: the integrated OTP holds its last value (0: never) range 0..2 (live)
+    hold_time: 0.25  # the integrated OTP holds against such a timing for at most this long; a contradiction that lasts is the timing's to win [s] range 0..5 (live)
     jump_speed: 3  # a tracked step faster than this is the tracker jumping: no peak speed for the lock [m/s] range 0.5..50 (live)
     jump_restarts_onset: true  # before the reach onset, a jump discards the samples before it: they are another object's track, and no onset is found across the jump (live)
     fusion: "prior"  # eq 8.10 blends the dynamic OTP with the static one (blend), or with the minimum-jerk fit's end point, the static OTP its prior (prior) (one of: blend prior) (live)

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -388,6 +389,20 @@ TEST(Cli, PredictBadInputNamesTheLine) {
   EXPECT_NE(help.output.find("wrist_x,wrist_y,wrist_z"), std::string::npos) << "the format is in --help";
 }
 
+// The cells of one CSV line (a quoted cell may hold commas).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cell;
+  bool quoted = false;
+  for (char ch : line) {
+    if (ch == '"') quoted = !quoted;
+    else if (ch == ',' && !quoted) f.push_back(std::exchange(cell, {}));
+    else cell += ch;
+  }
+  f.push_back(cell);
+  return f;
+}
+
 TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
   const std::string out = ::testing::TempDir() + "/hs_eval_otp";
   const Outcome r = run("eval-otp --tasks 3 --persona naive --trials 2 --out " + out);
@@ -419,18 +434,7 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
     std::getline(csv, header);
     const std::string truth = ",person_gives,style,stop_distance,planned_x,planned_y,planned_z";
     ASSERT_NE(header.find(truth), std::string::npos) << header;
-    const auto fields = [](const std::string& l) {
-      std::vector<std::string> f;
-      std::string cell;
-      bool quoted = false;
-      for (char ch : l) {
-        if (ch == '"') quoted = !quoted;
-        else if (ch == ',' && !quoted) f.push_back(std::exchange(cell, {}));
-        else cell += ch;
-      }
-      f.push_back(cell);
-      return f;
-    };
+    const auto fields = csv_fields;
     const std::size_t columns = fields(header).size();
     int rows = 0;
     while (std::getline(csv, line)) {
@@ -447,6 +451,42 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
   ASSERT_EQ(scripted.status, 0) << scripted.output;
   EXPECT_NE(read_file(out + "/summary.json").find("\"robot\": \"scripted\""), std::string::npos);
   EXPECT_EQ(run("eval-otp --robot puppet --out " + out).status, 2);
+}
+
+// Two takers from eval-otp's seed sets (seed 1 trial 135, seeds 500- trial 81): a third of the way
+// the fits ended the reach at the newest sample while the tracked hand sped up, eq 8.8 returned the
+// hand, and the integrated OTP went 0.2-0.3 m to it and back, out of the coarse box. The hand
+// contradicts such a timing (hold_tau): the OTP holds, and the reach stays inside.
+TEST(Cli, EvalOtpHoldsTheOtpWhileATimingEndingTheReachIsContradictedByTheHand) {
+  const std::string dir = ::testing::TempDir() + "/hs_eval_otp_hold";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream off(dir + "/no_hold.yaml");
+    off << "prediction:\n  otp:\n    hold_tau: 0\n";
+  }
+  const auto coarse = [&](const std::string& params, const std::string& trial) {
+    const std::string out = dir + "/out";
+    const Outcome r = run(params + "eval-otp --trials 1 --threads 1 " + trial + " --out " + out);
+    EXPECT_EQ(r.status, 0) << r.output;
+    std::istringstream csv(read_file(out + "/reaches.csv"));
+    std::string header, row;
+    std::getline(csv, header);
+    std::getline(csv, row);
+    const auto names = csv_fields(header), cells = csv_fields(row);
+    const auto at = std::find(names.begin(), names.end(), "coarse") - names.begin();
+    const auto scored = std::find(names.begin(), names.end(), "scored") - names.begin();
+    if (cells.size() != names.size() || at >= std::ssize(names) || scored >= std::ssize(names)) {
+      ADD_FAILURE() << header << "\n" << row;
+      return std::string();
+    }
+    EXPECT_EQ(cells[scored], "1") << trial << ": the tracker no longer follows this reach";
+    return cells[at];
+  };
+  for (const char* trial : {"--tasks 10 --persona naive --seed 136", "--tasks 6 --persona semi --seed 581"}) {
+    EXPECT_EQ(coarse("", trial), "1") << trial;
+    EXPECT_EQ(coarse("--params " + dir + "/no_hold.yaml ", trial), "0")
+        << trial << ": the reach no longer shows the timing ending it while the hand is on its way";
+  }
 }
 
 TEST(Cli, EvalTransferWritesSummaryCsvAndPlot) {

@@ -35,7 +35,7 @@ class ReachObserver {
     updates_ = 0;
     above_ = 0;
     peak_speed_ = peak_acc_ = 0;
-    max_speed_ = 0;
+    max_speed_ = speed_now_ = 0;
     moving_until_ = -1e300;
     last_jump_ = -1e300;
     min_acc_ = 0;
@@ -92,6 +92,8 @@ class ReachObserver {
   /// Speed along the reach: the newest centred estimate, and the highest since the onset.
   double speed() const { return onset_ && !centred_.empty() ? centred_.back().speed : 0.0; }
   double peak_speed() const { return max_speed_; }
+  /// Speed along the reach at the newest sample (the fit window's end: no lag, but noisier).
+  double speed_now() const { return onset_ ? speed_now_ : 0.0; }
 
  private:
   struct Centred {
@@ -144,6 +146,7 @@ class ReachObserver {
     const Vec3 d = (samples_.back().p - onset_->p).norm() > 1e-3 ? Vec3((samples_.back().p - onset_->p).normalized())
                                                                   : Vec3::UnitX();
     c.speed = v_rel.dot(d);
+    speed_now_ = (v_now_ - body_velocity_).dot(d);
     c.acc = c.a.dot(d);
     // the peak the lock compares with is the hand's: not a tracker jump inside the fit's window
     if (c.t >= onset_->t && last_jump_ < samples_[first].t) max_speed_ = std::max(max_speed_, c.speed);
@@ -460,6 +463,7 @@ class ReachObserver {
   int above_ = 0;
   double peak_speed_ = 0, peak_acc_ = 0, min_acc_ = 0;
   double max_speed_ = 0;     // along the reach since the onset
+  double speed_now_ = 0;     // along the reach at the newest sample
   Seconds first_onset_ = 0;  // the reach start as first detected
   Seconds moving_until_ = -1e300;  // the newest time the hand was seen moving along the reach
   Seconds last_jump_ = -1e300;     // the newest sample that came faster than jump_speed
@@ -576,6 +580,7 @@ class IntegratedPredictor final : public PredictorBase {
         out.stage = OtpStage::kFixed;
         out.confidence = 0.15;
       }
+      last_ = out.integrated_otp;
       return out;
     }
     const Vec3& s = static_at_onset();
@@ -606,6 +611,18 @@ class IntegratedPredictor final : public PredictorBase {
       // the OTP on a hand that is still on its way, or that the tracker has not yet seen set off
       const bool slowing = observer_.peak_speed() >= p_.onset_speed &&
                            observer_.speed() < std::max(p_.lock_speed_share * observer_.peak_speed(), p_.onset_rest_speed);
+      // a timing that puts the reach at its end while the hand, at its newest sample, is still on its
+      // way (or was never seen setting off) is contradicted by the hand: eq 8.8 would return the hand
+      // itself, a fit pressed against the reach's newest motion. The OTP holds for up to hold_time,
+      // until the timing or the hand comes round; a contradiction that lasts is the model's to win.
+      const bool on_its_way = observer_.peak_speed() < p_.onset_speed ||
+                              observer_.speed_now() >= p_.lock_speed_share * observer_.peak_speed();
+      if (p_.hold_tau > 0 && tau >= p_.hold_tau && on_its_way && last_) {
+        if (!contradicted_since_) contradicted_since_ = t;
+        if (t - *contradicted_since_ <= p_.hold_time) out.integrated_otp = *last_;
+      } else {
+        contradicted_since_.reset();
+      }
       const bool close = (blended - hand).norm() < p_.lock_distance && tau >= p_.lock_min_tau;
       if (slowing && (close || tau >= p_.lock_tau)) {
         locked_ = true;
@@ -614,8 +631,14 @@ class IntegratedPredictor final : public PredictorBase {
         out.integrated_otp = hand;
       }
     }
+    last_ = out.integrated_otp;
     out.confidence = confidence(out, tau);
     return out;
+  }
+  void reset() override {
+    PredictorBase::reset();
+    last_.reset();
+    contradicted_since_.reset();
   }
 
  private:
@@ -658,6 +681,9 @@ class IntegratedPredictor final : public PredictorBase {
     }
     return std::clamp(c, 0.0, 1.0);
   }
+
+  std::optional<Vec3> last_;                // the integrated OTP published last
+  std::optional<Seconds> contradicted_since_;  // the timing contradicted by the hand since (hold_tau)
 };
 
 class CurrentHandPredictor final : public PredictorBase {

@@ -69,6 +69,8 @@ struct OtpParams {
   double lock_min_tau = 0.5;       // [1] and not before this share (a wrong end time puts the dynamic OTP on the hand)
   double lock_tau = 0.75;          // [1] and it locks at the latest at this share of the reach
   double lock_speed_share = 0.4;   // [1] either lock waits until the hand slowed below this share of the reach's peak speed
+  double hold_tau = 0.97;          // [1] a blend timed this far into the reach while the hand has not slowed holds its last OTP (0: never)
+  double hold_time = 0.25;         // [s] for at most this long
   double jump_speed = 3.0;         // [m/s] a tracked step faster than this is the tracker jumping, not the hand
   bool jump_restarts_onset = true; // before the onset, a jump discards the samples before it (another object's track)
   OtpFusion fusion = OtpFusion::kPrior;
@@ -155,6 +157,10 @@ struct OtpParams {
                    .doc = "and locks at the latest at this share of the reach"});
     v(s.lock_speed_share, {.name = "lock_speed_share", .unit = "1", .min = 0, .max = 1, .live = true,
                            .doc = "either lock waits until the hand slowed below this share of its peak speed"});
+    v(s.hold_tau, {.name = "hold_tau", .unit = "1", .min = 0, .max = 2, .live = true,
+                   .doc = "a blend whose timing puts the reach this far through while the hand, at its newest sample, has not slowed below lock_speed_share of its peak (or was never seen moving) is contradicted by the hand: the integrated OTP holds its last value (0: never)"});
+    v(s.hold_time, {.name = "hold_time", .unit = "s", .min = 0, .max = 5, .live = true,
+                    .doc = "the integrated OTP holds against such a timing for at most this long; a contradiction that lasts is the timing's to win"});
     v(s.jump_speed, {.name = "jump_speed", .unit = "m/s", .min = 0.5, .max = 50, .live = true,
                      .doc = "a tracked step faster than this is the tracker jumping: no peak speed for the lock"});
     v(s.jump_restarts_onset, {.name = "jump_restarts_onset", .live = true,
