@@ -455,7 +455,7 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
 
 // Two takers from eval-otp's seed sets (seed 1 trial 135, seeds 500- trial 81): a third of the way
 // the fits ended the reach at the newest sample while the tracked hand sped up, eq 8.8 returned the
-// hand, and the integrated OTP went 0.2-0.3 m to it and back, out of the coarse box. The hand
+// hand, and the integrated OTP went 0.27-0.36 m to it and back, out of the coarse box. The hand
 // contradicts such a timing (hold_tau): the OTP holds, and the reach stays inside.
 TEST(Cli, EvalOtpHoldsTheOtpWhileATimingEndingTheReachIsContradictedByTheHand) {
   const std::string dir = ::testing::TempDir() + "/hs_eval_otp_hold";
