@@ -434,11 +434,10 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
     std::getline(csv, header);
     const std::string truth = ",person_gives,style,stop_distance,planned_x,planned_y,planned_z";
     ASSERT_NE(header.find(truth), std::string::npos) << header;
-    const auto fields = csv_fields;
-    const std::size_t columns = fields(header).size();
+    const std::size_t columns = csv_fields(header).size();
     int rows = 0;
     while (std::getline(csv, line)) {
-      const auto f = fields(line);
+      const auto f = csv_fields(line);
       ASSERT_EQ(f.size(), columns) << line;
       EXPECT_EQ(f[columns - 6], "1") << line;
       EXPECT_GT(std::stod(f[columns - 4]), 0.7) << line;  // stop distance
