@@ -184,6 +184,7 @@ void SimHuman::start_reach(Seconds t, const Vec3& target, double duration) {
   reach_to_ = target;
   reach_t0_ = t;
   reach_T_ = duration;
+  carry_ = Vec3::Zero();  // from the palm where it is now
   // bow outward, to the hand's side
   const Vec3 dir = unit_or(target - reach_from_, body_.forward());
   const double sign = truth_.hand == Side::kRight ? -1.0 : 1.0;
@@ -193,7 +194,14 @@ void SimHuman::start_reach(Seconds t, const Vec3& target, double duration) {
 Vec3 SimHuman::reach_position(Seconds t) const {
   const double tau = (t - reach_t0_) / reach_T_;
   const double w = warp(tau, p_.reach_skew);
-  return reach_from_ + (reach_to_ - reach_from_) * min_jerk(w) + bow_ * (4.0 * w * (1.0 - w));
+  // the arm's own minimum-jerk motion to where the target was before a step, plus the step as far
+  // as the body has taken it (superposed: the hand never jumps when the target moves with the body)
+  return reach_from_ + (reach_to_ - carry_ - reach_from_) * min_jerk(w) + (carry_ - carry_ahead(t)) +
+         bow_ * (4.0 * w * (1.0 - w));
+}
+
+Vec3 SimHuman::carry_ahead(Seconds t) const {
+  return carry_ * (1.0 - min_jerk(std::clamp((t - carry_t0_) / carry_T_, 0.0, 1.0)));
 }
 
 void SimHuman::step(Seconds t, double dt, const HumanView& view) {
@@ -298,6 +306,9 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
       walk_start_ = t;
       walk_duration_ = kLungeDuration;
       reach_to_ += shift;
+      carry_ = shift;
+      carry_t0_ = t;
+      carry_T_ = kLungeDuration;
       truth_.planned_otp += shift;
     }
   }
@@ -382,6 +393,9 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
           walk_start_ = t;
           walk_duration_ = 0.8;
           reach_to_ += stop_root_ - start_root_;
+          carry_ = stop_root_ - start_root_;
+          carry_t0_ = t;
+          carry_T_ = walk_duration_;
           truth_.planned_otp += stop_root_ - start_root_;
         }
       }
@@ -399,7 +413,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         }
         // hold still (with sway); a pusher moves the object into the robot's hand; an early giver
         // keeps bringing it to the robot's hand while that is still on its way
-        Vec3 hold = reach_to_;
+        Vec3 hold = reach_to_ - carry_ahead(t);
         if (truth_.style == TransferStyle::kEarly && grip_ && !robot_holds && early_to_shoulder < 0.97 * arm)
           hold = early_palm_goal;
         const double sway = p_.sway;

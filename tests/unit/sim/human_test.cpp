@@ -147,6 +147,50 @@ TEST(SimHuman, AGiverBringsTheObjectIntoAHandThatStoppedShortOfIt) {
   EXPECT_GT(gap_after_waiting(0.2, 0.12, 0.5, step_in_after), 0.15) << "not at once";
 }
 
+// An in-motion giver (task 7) and the robot's hand coming towards them: the person steps towards
+// it during the reach (early_step), and the body carries the hand along over the step. The hand
+// never jumps to the stepped target (it did, by up to the whole step, when the target moved alone).
+TEST(SimHuman, AnEarlyPersonsStepCarriesTheHandWithoutAJump) {
+  const Scenario s = test::task(7);
+  int stepped = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    SimHuman h(Params{}.sim.human, s, 0.2, Rng(seed));
+    HumanView view;
+    view.robot_torso = Vec3(0.438, 0, 0);
+    view.robot_face = Vec3(0.53, 0, 1.56);
+    Vec3 robot = Vec3(0.5, -0.2, 0.7);
+    const double dt = 0.002;
+    Vec3 last = Vec3::Zero(), root_at_reach = Vec3::Zero();
+    double fastest = 0.0, travel = 0.0;
+    for (double t = dt; t < 8.0; t += dt) {
+      // the arm sets off at 1 s and comes at 0.5 m/s until it is 0.75 m out
+      const bool moving = t > 1.0 && robot.x() < 1.25;
+      const Vec3 v = moving ? Vec3(0.5, 0, 0) : Vec3::Zero();
+      robot += v * dt;
+      for (auto& rh : view.robot_hands) {
+        rh.handover = make_pose(robot);
+        rh.velocity = v;
+      }
+      view.object = h.object_in_hand();
+      h.step(t, dt, view);
+      const Vec3 palm = h.body().palm[static_cast<int>(h.hand())];
+      const HumanTruth& truth = h.truth();
+      if (truth.reach_start >= 0 && truth.reach_start < t - dt) {
+        if (root_at_reach.isZero()) root_at_reach = h.body().root;
+        fastest = std::max(fastest, (palm - last).norm() / dt);
+        travel = std::max(travel, (h.body().root - root_at_reach).norm());
+      }
+      last = palm;
+      if (truth.phase == HumanPhase::kTransfer && t > truth.reach_end + 0.8) break;
+    }
+    ASSERT_EQ(h.truth().style, TransferStyle::kEarly) << seed;
+    if (h.truth().stop_time < 0 || h.truth().reach_start < h.truth().stop_time) continue;  // reached walking
+    if (travel > 0.1) ++stepped;
+    EXPECT_LT(fastest, 2.5) << "seed " << seed << ": the hand jumped (body travel " << travel << " m)";
+  }
+  EXPECT_GE(stepped, 25) << "most early givers step towards the coming hand";
+}
+
 TEST(SimHuman, PersonasReactLikeTheFirstStudy) {
   // reaction time = reaching for the object minus robot ready (Table 5.2), when the robot leads
   const Params p;
