@@ -346,11 +346,11 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
   // (they reach for the object in the robot's hand, which follows the integrated OTP with the stack)
   // own_point: the persons who hand over where they chose to (the thesis's recordings: people
   // reaching to a robot that stood still), not in motion into the robot's coming hand (tasks 7 and
-  // 8, and a persona's early share), whose OTP is where the hands happen to meet
-  std::vector<const ReachRecord*> gives, takes, own_point, with_gaps;
+  // 8, and a persona's early share), whose OTP is where the hands happen to meet (in_motion)
+  std::vector<const ReachRecord*> gives, takes, own_point, in_motion, with_gaps;
   for (const ReachRecord* r : scored) {
     (r->person_gives ? gives : takes).push_back(r);
-    if (r->style != TransferStyle::kEarly) own_point.push_back(r);
+    (r->style != TransferStyle::kEarly ? own_point : in_motion).push_back(r);
   }
   // every reach whose tracking began on the hand, with the ones the tracker lost for a while
   for (const auto& r : records)
@@ -358,6 +358,7 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
   summary["person_gives"] = box_tally(gives);
   summary["person_takes"] = box_tally(takes);
   summary["own_point"] = box_tally(own_point);
+  summary["in_motion"] = box_tally(in_motion);
   summary["with_gaps"] = box_tally(with_gaps);
   summary["thesis"] = {{"reaches", 19}, {"coarse_box_fraction", 17.0 / 19}, {"fine_box_fraction_at_75", 11.0 / 19}};
   write_json(args.out / "summary.json", summary);
@@ -507,7 +508,7 @@ int eval_otp(const Context& ctx, const EvalArgs& args, const EvalOtpOptions& opt
                 scored.size(), fine[static_cast<std::size_t>(m)], scored.size(), summary[pre + "error_m_at_25"].get<double>(),
                 summary[pre + "error_m_at_50"].get<double>(), summary[pre + "error_m_at_75"].get<double>());
   }
-  for (const char* key : {"person_gives", "person_takes", "own_point"}) {
+  for (const char* key : {"person_gives", "person_takes", "own_point", "in_motion"}) {
     const auto& d = summary[key];
     std::printf("  %-13s %3d reaches: coarse %d / %d / %d, fine@75%% %d / %d / %d (integrated / current / constvel)\n", key,
                 d["reaches"].get<int>(), d["coarse_box_count"].get<int>(), d["current_coarse_box_count"].get<int>(),

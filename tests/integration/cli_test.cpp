@@ -423,9 +423,12 @@ TEST(Cli, EvalOtpWritesSummaryWithBaselinesAndPlot) {
     ASSERT_TRUE(j.contains("with_gaps")) << summary;
     EXPECT_GE(j["with_gaps"]["reaches"].get<int>(), j["reaches"].get<int>());
     EXPECT_GE(j["with_gaps"]["coarse_box_count"].get<int>(), j["coarse_box_count"].get<int>());
-    // those who hand over at a point of their own choosing are a part of the scored reaches
+    // the scored reaches split into those who hand over at a point of their own choosing and in motion
     ASSERT_TRUE(j.contains("own_point")) << summary;
-    EXPECT_LE(j["own_point"]["reaches"].get<int>(), j["reaches"].get<int>());
+    ASSERT_TRUE(j.contains("in_motion")) << summary;
+    EXPECT_EQ(j["own_point"]["reaches"].get<int>() + j["in_motion"]["reaches"].get<int>(), j["reaches"].get<int>());
+    EXPECT_EQ(j["own_point"]["coarse_box_count"].get<int>() + j["in_motion"]["coarse_box_count"].get<int>(),
+              j["coarse_box_count"].get<int>());
   }
   {
     // reaches.csv ends with the person's truth; in task 3 the person gives, at a distance they chose
