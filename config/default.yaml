@@ -203,7 +203,7 @@ prediction:
     onset_search: 0.25  # reach start fitted within this much around its first estimate [s] range 0..1 (live)
     onset_samples: 3  # samples above onset_speed in a row range 1..30 (live)
     onset_min_rise: 0.04  # minimum hand travel towards the robot for an onset [m] range 0..0.5 (live)
-    presented_extent: 0.27  # a tracked hand this far in front of the person (the track smoothed over body_velocity_window), towards the robot, held still, counts as the onset [m] range 0.05..2 (live)
+    presented_extent: 0.3  # a tracked hand this far in front of the person, towards the robot, held still, counts as the onset [m] range 0.05..2 (live)
     presented_still: 0.04  # a presented hand stays within this of where it came to rest [m] range 0.005..0.3 (live)
     presented_at_rest: true  # presented_extent is judged at where the hand rests (its mean since it came to rest), not where it is now (live)
     presented_time: 0.6  # a hand held out and still this long counts as the onset [s] range 0.05..10 (live)

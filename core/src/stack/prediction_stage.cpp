@@ -89,10 +89,7 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
     }
     still_sum_ += position;
     ++still_n_;
-    // where the person stands: the track smoothed over body_velocity_window (a single track sample
-    // is off by up to 6 cm, and one that lands behind the person reads as a hand held out further)
-    std::optional<Eigen::Vector2d> person;
-    if (const auto at = walking_.position()) person = at->head<2>();
+    const auto person = perception.person();
     // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
     // as far to the side) is no offer. Judged where the hand rests (the mean since it came to
     // rest), not where it is now: a hand resting just inside the extent that sets off crosses it

@@ -188,43 +188,30 @@ TEST(PresentedHand, AHandHeldOutRightAtTheExtentIsAnOffer) {
   EXPECT_EQ(r.holder, ObjectHolder::kRobot);
 }
 
-// Whether the stack takes the hand for an offer (PredictionStage::presented) as the reach sets off:
-// within 0.5 s of its true start.
-bool offers_as_it_sets_off(const char* task, PersonaChoice persona, std::uint64_t seed, const Params& params) {
-  test::StackSim sim(task, persona, seed, params);
-  while (sim.world.now() < 15.0) {
-    sim.tick();
-    const Seconds start = sim.world.human().truth().reach_start;
-    if (start >= 0 && sim.world.now() > start + 0.5) return false;
-    if (start >= 0 && sim.stack.prediction().presented()) return true;
-  }
-  return false;
-}
-
 // A giver who waits with the object just inside presented_extent and then reaches crosses the
 // extent while the hand has not yet moved presented_still (the first fifth of a minimum-jerk reach
 // covers 6 % of it): judged where the hand is now, that read as an offer, and the OTP jumped
-// 0.3-0.6 m to the hand and back as the reach set off (eval-otp, seeds 500-, task 5 expert 572).
-// Where the hand rests is judged instead. (Task 3 semi 37, pinned here too until stop 35, is no
-// offer either way since the person's place is the smoothed track: below.)
+// 0.3-0.6 m to the hand and back as the reach set off (eval-otp, seed 1, task 3 semi 37; seeds
+// 500-, task 5 expert 572). Where the hand rests is judged instead.
 TEST(PresentedHand, AHandSettingOffFromJustInsideTheExtentIsNoOffer) {
-  Params at_rest, where_it_is;
-  where_it_is.prediction.otp.presented_at_rest = false;
-  EXPECT_FALSE(offers_as_it_sets_off("task05_pushing_give.yaml", PersonaChoice::kExpert, 572, at_rest));
-  // judged where the hand is, it was taken for an offer: the case is still the one it pins
-  EXPECT_TRUE(offers_as_it_sets_off("task05_pushing_give.yaml", PersonaChoice::kExpert, 572, where_it_is));
-}
-
-// Givers who rest the object 0.20-0.24 m in front of the body (inside presented_extent) and then
-// reach. The person track is off by up to 6 cm per sample: judged against its newest sample, one
-// that fell behind the person as the reach set off made the resting hand an offer, and the
-// integrated OTP jumped 0.3-0.6 m to the hand for three frames (eval-otp seed 1 trial 37, seeds
-// 500- trial 41: the seeds below). The person's place is the track smoothed over
-// body_velocity_window.
-TEST(PresentedHand, ANoisyPersonTrackSampleMakesNoOffer) {
-  for (const auto& [persona, seed] : {std::pair{PersonaChoice::kSemi, 38}, std::pair{PersonaChoice::kExpert, 541}})
-    EXPECT_FALSE(offers_as_it_sets_off("task03_visual_give.yaml", persona, static_cast<std::uint64_t>(seed), Params{}))
-        << "seed " << seed;
+  const auto offers_as_it_sets_off = [](const char* task, PersonaChoice persona, std::uint64_t seed, bool at_rest) {
+    Params params;
+    params.prediction.otp.presented_at_rest = at_rest;
+    test::StackSim sim(task, persona, seed, params);
+    while (sim.world.now() < 15.0) {
+      sim.tick();
+      const Seconds start = sim.world.human().truth().reach_start;
+      if (start >= 0 && sim.world.now() > start + 0.5) return false;
+      if (start >= 0 && sim.stack.prediction().presented()) return true;
+    }
+    return false;
+  };
+  for (const auto& [task, persona, seed] : {std::tuple{"task03_visual_give.yaml", PersonaChoice::kSemi, 37},
+                                            std::tuple{"task05_pushing_give.yaml", PersonaChoice::kExpert, 572}}) {
+    EXPECT_FALSE(offers_as_it_sets_off(task, persona, seed, true)) << task << " " << seed;
+    // judged where the hand is, it was taken for an offer: the case is still the one it pins
+    EXPECT_TRUE(offers_as_it_sets_off(task, persona, seed, false)) << task << " " << seed;
+  }
 }
 
 // A person who stops short of perception.start_distance (here 1.45 m) may reach as soon as they

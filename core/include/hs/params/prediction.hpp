@@ -58,7 +58,7 @@ struct OtpParams {
   // a hand held out already (reached out while walking, before the tracking began): no motion to
   // detect, so a hand this far out from the person's body and still this long counts as the onset,
   // its position as the OTP (the stack's prediction stage)
-  double presented_extent = 0.27;  // [m] the tracked hand this far in front of the person track (smoothed), towards the robot
+  double presented_extent = 0.3;   // [m] the tracked hand this far in front of the person track, towards the robot
   double presented_still = 0.04;   // [m] the hand stays within this of where it came to rest
   bool presented_at_rest = true;   // judge presented_extent at where the hand rests, not where it is
   double presented_time = 0.6;     // [s] that long
@@ -136,7 +136,7 @@ struct OtpParams {
     v(s.onset_min_rise, {.name = "onset_min_rise", .unit = "m", .min = 0, .max = 0.5, .live = true,
                          .doc = "minimum hand travel towards the robot for an onset"});
     v(s.presented_extent, {.name = "presented_extent", .unit = "m", .min = 0.05, .max = 2, .live = true,
-                           .doc = "a tracked hand this far in front of the person (the track smoothed over body_velocity_window), towards the robot, held still, counts as the onset"});
+                           .doc = "a tracked hand this far in front of the person, towards the robot, held still, counts as the onset"});
     v(s.presented_still, {.name = "presented_still", .unit = "m", .min = 0.005, .max = 0.3, .live = true,
                           .doc = "a presented hand stays within this of where it came to rest"});
     v(s.presented_at_rest, {.name = "presented_at_rest", .live = true,
