@@ -268,10 +268,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
   };
   auto begin_retract = [&](Seconds now) {
     truth_.phase = HumanPhase::kRetract;
-    reach_from_ = palm_;
-    reach_to_ = rest_palm(side);
-    reach_t0_ = now;
-    reach_T_ = p_.retract_duration;
+    start_reach(now, rest_palm(side), p_.retract_duration);
     bow_ = Vec3::Zero();
   };
 
@@ -429,10 +426,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
           withdrew_ = true;
           truth_.phase = HumanPhase::kWithdraw;
           phase_start_ = t;
-          reach_from_ = palm_;
-          reach_to_ = palm_ + 0.18 * unit_or(horizontal(body_.chest - palm_), -body_.forward());
-          reach_t0_ = t;
-          reach_T_ = 0.35;
+          start_reach(t, palm_ + 0.18 * unit_or(horizontal(body_.chest - palm_), -body_.forward()), 0.35);
           bow_ = Vec3::Zero();
           withdraw_wait_ = rng_.uniform(1.0, 2.0);
         } else if (!robot_holds && t - phase_start_ > p_.patience) {

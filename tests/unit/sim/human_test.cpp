@@ -149,7 +149,8 @@ TEST(SimHuman, AGiverBringsTheObjectIntoAHandThatStoppedShortOfIt) {
 
 // An in-motion giver (task 7) and the robot's hand coming towards them: the person steps towards
 // it during the reach (early_step), and the body carries the hand along over the step. The hand
-// never jumps to the stepped target (it did, by up to the whole step, when the target moved alone).
+// never jumps to the stepped target (it did, by up to the whole step, when the target moved alone),
+// nor when it sets off anew from where the step brought it (the retract after giving up).
 TEST(SimHuman, AnEarlyPersonsStepCarriesTheHandWithoutAJump) {
   const Scenario s = test::task(7);
   int stepped = 0;
@@ -162,7 +163,7 @@ TEST(SimHuman, AnEarlyPersonsStepCarriesTheHandWithoutAJump) {
     const double dt = 0.002;
     Vec3 last = Vec3::Zero(), root_at_reach = Vec3::Zero();
     double fastest = 0.0, travel = 0.0;
-    for (double t = dt; t < 8.0; t += dt) {
+    for (double t = dt; t < 40.0; t += dt) {
       // the arm sets off at 1 s and comes at 0.5 m/s until it is 0.75 m out
       const bool moving = t > 1.0 && robot.x() < 1.25;
       const Vec3 v = moving ? Vec3(0.5, 0, 0) : Vec3::Zero();
@@ -181,7 +182,7 @@ TEST(SimHuman, AnEarlyPersonsStepCarriesTheHandWithoutAJump) {
         travel = std::max(travel, (h.body().root - root_at_reach).norm());
       }
       last = palm;
-      if (truth.phase == HumanPhase::kTransfer && t > truth.reach_end + 0.8) break;
+      if (truth.phase == HumanPhase::kDone) break;  // (nobody takes it: the person gives up, retracts)
     }
     ASSERT_EQ(h.truth().style, TransferStyle::kEarly) << seed;
     if (h.truth().stop_time < 0 || h.truth().reach_start < h.truth().stop_time) continue;  // reached walking
