@@ -201,7 +201,17 @@ Vec3 SimHuman::reach_position(Seconds t) const {
 }
 
 Vec3 SimHuman::carry_ahead(Seconds t) const {
-  return carry_ * (1.0 - min_jerk(std::clamp((t - carry_t0_) / carry_T_, 0.0, 1.0)));
+  return carry_ * (1.0 - min_jerk(std::clamp((t - walk_start_) / walk_duration_, 0.0, 1.0)));
+}
+
+void SimHuman::step_body(Seconds t, const Vec3& shift, double duration) {
+  start_root_ = body_.root;
+  stop_root_ = body_.root + shift;
+  walk_start_ = t;
+  walk_duration_ = duration;
+  reach_to_ += shift;  // where the hand ends up; the body takes it there over the step (carry_)
+  carry_ = shift;
+  truth_.planned_otp += shift;
 }
 
 void SimHuman::step(Seconds t, double dt, const HumanView& view) {
@@ -297,16 +307,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     const double step = std::min(p_.early_step, towards_robot.norm() - kClosestStop);
     stepped_ = true;
     if (step > 0.02) {
-      const Vec3 shift = unit_or(towards_robot, Vec3::Zero()) * step;
-      start_root_ = body_.root;
-      stop_root_ = body_.root + shift;
-      walk_start_ = t;
-      walk_duration_ = kLungeDuration;
-      reach_to_ += shift;
-      carry_ = shift;
-      carry_t0_ = t;
-      carry_T_ = kLungeDuration;
-      truth_.planned_otp += shift;
+      step_body(t, unit_or(towards_robot, Vec3::Zero()) * step, kLungeDuration);
     }
   }
 
@@ -385,15 +386,7 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         if (along > 0.08) {  // the robot's hand stopped this far short, towards the robot: step in
           stepped_ = true;
           const double step = std::min(0.4, along - 0.02);
-          start_root_ = body_.root;
-          stop_root_ = body_.root + unit_or(towards, Vec3::Zero()) * step;
-          walk_start_ = t;
-          walk_duration_ = 0.8;
-          reach_to_ += stop_root_ - start_root_;
-          carry_ = stop_root_ - start_root_;
-          carry_t0_ = t;
-          carry_T_ = walk_duration_;
-          truth_.planned_otp += stop_root_ - start_root_;
+          step_body(t, unit_or(towards, Vec3::Zero()) * step, 0.8);
         }
       }
       if (giver_) {

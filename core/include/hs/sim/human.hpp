@@ -142,12 +142,13 @@ class SimHuman {
   Vec3 reach_from_ = Vec3::Zero(), reach_to_ = Vec3::Zero();
   Vec3 bow_ = Vec3::Zero();
   // A step of the whole body during a reach or while holding out (the lunge, the step in): the body
-  // carries the hand along over the step's duration, while reach_to_ already holds where it ends up.
+  // carries the hand along over the step (the walk's timing), while reach_to_ already holds where
+  // it ends up. Cleared when a new reach starts from the palm.
   Vec3 carry_ = Vec3::Zero();
-  Seconds carry_t0_ = 0;
-  double carry_T_ = 1.0;
   /// The part of carry_ the body has not yet brought the hand at time t.
   Vec3 carry_ahead(Seconds t) const;
+  /// Step the body by `shift` over `duration`, carrying the hand and the planned OTP along.
+  void step_body(Seconds t, const Vec3& shift, double duration);
   Seconds reach_t0_ = 0;
   double reach_T_ = 1.24;
   Vec3 palm_ = Vec3::Zero();      // current palm target of the active hand
