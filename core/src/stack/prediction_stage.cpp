@@ -85,20 +85,28 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
       still_since_ = stamp;
       still_at_ = position;
       still_sum_.setZero();
+      still_person_sum_.setZero();
       still_n_ = 0;
     }
-    still_sum_ += position;
-    ++still_n_;
     const auto person = perception.person();
     // out in front, towards the robot: a hand carrying the object at the hip (18 cm forward but
-    // as far to the side) is no offer. Judged where the hand rests (the mean since it came to
-    // rest), not where it is now: a hand resting just inside the extent that sets off crosses it
-    // while it has not yet moved presented_still.
+    // as far to the side) is no offer; nor is one carried 0.2-0.25 m in front of a person a metre
+    // off. Judged where the hand rests (the mean since it came to rest) against where the person
+    // stood meanwhile, not where each is now: a hand resting just inside the extent that sets off
+    // crosses it while it has not yet moved presented_still, and one person-track sample 5 cm
+    // behind the person (its noise) would make a carried hand an offer for a frame or three. A
+    // hand held still within presented_near of the robot's torso is an offer however far it is out
+    // from the person: one standing close holds the object no further out than people carry it.
     bool out = false;
     if (person) {
+      still_sum_ += position;
+      still_person_sum_ += *person;
+      ++still_n_;
       const Vec3 rest = p.presented_at_rest ? Vec3(still_sum_ / still_n_) : position;
-      const Eigen::Vector2d towards = receiver_.origin.head<2>() - *person;
-      out = towards.norm() > 1e-6 && (rest.head<2>() - *person).dot(towards.normalized()) >= p.presented_extent;
+      const Eigen::Vector2d stood = p.presented_at_rest ? Eigen::Vector2d(still_person_sum_ / still_n_) : *person;
+      const Eigen::Vector2d towards = receiver_.origin.head<2>() - stood;
+      out = towards.norm() > 1e-6 && ((rest.head<2>() - stood).dot(towards.normalized()) >= p.presented_extent ||
+                                      (rest.head<2>() - receiver_.origin.head<2>()).norm() <= p.presented_near);
     }
     presented_ = !latest_.reaching && out && stamp - *still_since_ >= p.presented_time;
     if (presented_) latest_.integrated_otp = position;

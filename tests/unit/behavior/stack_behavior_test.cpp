@@ -214,6 +214,48 @@ TEST(PresentedHand, AHandSettingOffFromJustInsideTheExtentIsNoOffer) {
   }
 }
 
+// A giver a metre off carries the object 0.20-0.25 m in front of the body before reaching. The
+// person track's noise (3 cm, 10 Hz) put one sample 6 cm behind the person as the reach set off:
+// judged against that sample, the resting hand was 0.31 m out, an offer, and the OTP jumped 0.5 m
+// to the hand for three frames (eval-otp, seed 1, trial 37). Judged against where the person stood
+// while the hand rested, it stays 0.24 m out.
+TEST(PresentedHand, OneNoisyPersonSampleMakesNoOffer) {
+  test::StackSim sim("task03_visual_give.yaml", PersonaChoice::kSemi, 38);
+  bool tracked = false;
+  while (sim.world.now() < 15.0) {
+    sim.tick();
+    tracked |= sim.stack.prediction().initiated();
+    const Seconds start = sim.world.human().truth().reach_start;
+    if (start >= 0 && sim.world.now() > start + 0.5) break;
+    ASSERT_FALSE(sim.stack.prediction().presented()) << "at " << sim.world.now() << " s: the carried object taken for an offer";
+  }
+  EXPECT_TRUE(tracked) << "the hand was tracked before the reach";
+  EXPECT_GE(sim.world.human().truth().reach_start, 0.0) << "the giver reached";
+}
+
+// A person who reached while walking in and stopped close (0.75 m from the robot) holds the
+// object 0.24-0.26 m out, no further than a giver a metre off carries it, but 0.5 m from the
+// robot's torso: an offer (presented_near). With presented_extent alone only the person track's
+// noise made it one now and then (evaluate, task 1, semi, 1127, which missed once the noise was
+// averaged out).
+TEST(PresentedHand, AHandHeldStillCloseToTheRobotIsAnOffer) {
+  const auto presented_in = [](double near) {
+    Params params;
+    params.prediction.otp.presented_near = near;
+    test::StackSim sim("task01_random_give.yaml", PersonaChoice::kSemi, 1127, params);
+    while (sim.world.now() < 8.0) {
+      sim.tick();
+      if (sim.stack.prediction().presented()) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(presented_in(Params{}.prediction.otp.presented_near));
+  EXPECT_FALSE(presented_in(0.0)) << "without presented_near: the case is still the one it pins";
+  const TaskRun r = run("task01_random_give.yaml", PersonaChoice::kSemi, 1127, 30.0);
+  SCOPED_TRACE(r.log());
+  EXPECT_EQ(r.holder, ObjectHolder::kRobot);
+}
+
 // A person who stops short of perception.start_distance (here 1.45 m) may reach as soon as they
 // come to a halt. The tracking starts as they slow below start_standing_speed, so it is on when
 // they stop. (Waiting for the noisy person track's speed to fall below 0.15 m/s, as until stop 29,

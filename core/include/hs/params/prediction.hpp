@@ -59,6 +59,7 @@ struct OtpParams {
   // detect, so a hand this far out from the person's body and still this long counts as the onset,
   // its position as the OTP (the stack's prediction stage)
   double presented_extent = 0.3;   // [m] the tracked hand this far in front of the person track, towards the robot
+  double presented_near = 0.55;    // [m] or this close to the robot's torso (on the floor; a person standing close)
   double presented_still = 0.04;   // [m] the hand stays within this of where it came to rest
   bool presented_at_rest = true;   // judge presented_extent at where the hand rests, not where it is
   double presented_time = 0.6;     // [s] that long
@@ -137,10 +138,12 @@ struct OtpParams {
                          .doc = "minimum hand travel towards the robot for an onset"});
     v(s.presented_extent, {.name = "presented_extent", .unit = "m", .min = 0.05, .max = 2, .live = true,
                            .doc = "a tracked hand this far in front of the person, towards the robot, held still, counts as the onset"});
+    v(s.presented_near, {.name = "presented_near", .unit = "m", .min = 0, .max = 2, .live = true,
+                         .doc = "a hand held still this close to the robot's torso (on the floor) is presented too, however far out from the person (0: off)"});
     v(s.presented_still, {.name = "presented_still", .unit = "m", .min = 0.005, .max = 0.3, .live = true,
                           .doc = "a presented hand stays within this of where it came to rest"});
     v(s.presented_at_rest, {.name = "presented_at_rest", .live = true,
-                            .doc = "presented_extent is judged at where the hand rests (its mean since it came to rest), not where it is now"});
+                            .doc = "presented_extent and presented_near are judged at where the hand rests and the person stood (their means since the hand came to rest), not where they are now"});
     v(s.presented_time, {.name = "presented_time", .unit = "s", .min = 0.05, .max = 10, .live = true,
                          .doc = "a hand held out and still this long counts as the onset"});
     v(s.onset_moving_rise, {.name = "onset_moving_rise", .unit = "m", .min = 0, .max = 1, .live = true,

@@ -52,6 +52,7 @@ class PredictionStage {
   std::optional<Seconds> still_since_;  ///< the tracked hand rests near still_at_ since
   Vec3 still_at_ = Vec3::Zero();
   Vec3 still_sum_ = Vec3::Zero();  ///< the samples since still_since_, summed: where the hand rests
+  Eigen::Vector2d still_person_sum_ = Eigen::Vector2d::Zero();  ///< the person track over the same samples
   int still_n_ = 0;
   OtpPrediction latest_;
   std::vector<OtpPrediction> history_;
