@@ -93,7 +93,7 @@ void PredictionStage::consume(const SensorBatch& batch, const PerceptionStage& p
     // as far to the side) is no offer; nor is one carried 0.2-0.25 m in front of a person a metre
     // off. Judged where the hand rests (the mean since it came to rest) against where the person
     // stood meanwhile, not where each is now: a hand resting just inside the extent that sets off
-    // crosses it while it has not yet moved presented_still, and one person-track sample 5 cm
+    // crosses it while it has not yet moved presented_still, and one person-track sample 6 cm
     // behind the person (its noise) would make a carried hand an offer for a frame or three. A
     // hand held still within presented_near of the robot's torso is an offer however far it is out
     // from the person: one standing close holds the object no further out than people carry it.

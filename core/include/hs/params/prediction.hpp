@@ -61,7 +61,7 @@ struct OtpParams {
   double presented_extent = 0.3;   // [m] the tracked hand this far in front of the person track, towards the robot
   double presented_near = 0.55;    // [m] or this close to the robot's torso (on the floor; a person standing close)
   double presented_still = 0.04;   // [m] the hand stays within this of where it came to rest
-  bool presented_at_rest = true;   // judge presented_extent at where the hand rests, not where it is
+  bool presented_at_rest = true;   // judge both at where the hand rests and the person stood, not where they are
   double presented_time = 0.6;     // [s] that long
   // integrated OTP (eqs 8.9, 8.10)
   double usable_after = 0.35;      // [s] t_s - t_0: before it the integrated OTP stays at the static one
