@@ -9,6 +9,9 @@ namespace {
 
 constexpr double kGravity = 9.81;
 constexpr double kClosestStop = 0.75;         // [m] nobody stands closer to the robot torso
+// [m] nobody plans to hand over nearer the robot torso than this (its arms' reach, and where its
+// chest camera, 0.15 m ahead of the torso, still sees hands), nor steps the hand nearer
+constexpr double kOtpClearance = 0.5;
 // a robot hand coming this fast is on its way (a reach: up to 0.55 m/s; the readiness motion: 0.35)
 constexpr double kRobotReachSpeed = 0.42;     // [m/s]
 constexpr double kRobotReachDistance = 0.1;   // [m] ... and has come this much closer since the person stood and reached
@@ -131,7 +134,7 @@ SimHuman::SimHuman(const SimHumanParams& params, const Scenario& scenario, doubl
   otp_distance_ = posture_ == Posture::kHandNearBody
                       ? rng_.clamped_normal(0.3, 0.05, 0.2, 0.4)
                       : std::clamp(scale * rng_.clamped_normal(p_.otp_distance_mean, p_.otp_distance_sd, 0.4, 0.9), 0.2,
-                                   std::max(0.2, std::min(0.78, truth_.stop_distance - 0.5)));
+                                   std::max(0.2, std::min(0.78, truth_.stop_distance - kOtpClearance)));
   otp_lateral_ = rng_.clamped_normal(p_.otp_lateral, p_.otp_lateral_sd, -0.1, 0.3);
   otp_height_ = h * rng_.clamped_normal(p_.otp_height, p_.otp_height_sd, 0.45, 0.7);
   const double speed = rng_.clamped_normal(p_.walk_speed, p_.walk_speed_sd, 0.5, 1.8);
@@ -204,14 +207,14 @@ Vec3 SimHuman::carry_ahead(Seconds t) const {
   return carry_ * (1.0 - min_jerk(std::clamp((t - walk_start_) / walk_duration_, 0.0, 1.0)));
 }
 
-void SimHuman::step_body(Seconds t, const Vec3& shift, double duration) {
+void SimHuman::step_body(Seconds t, const Vec3& shift, double duration, const Vec3& hand_shift) {
   start_root_ = body_.root;
   stop_root_ = body_.root + shift;
   walk_start_ = t;
   walk_duration_ = duration;
-  reach_to_ += shift;  // where the hand ends up; the body takes it there over the step (carry_)
-  carry_ = shift;
-  truth_.planned_otp += shift;
+  reach_to_ += hand_shift;  // where the hand ends up; the body takes it there over the step (carry_)
+  carry_ = hand_shift;
+  truth_.planned_otp += hand_shift;
 }
 
 void SimHuman::step(Seconds t, double dt, const HumanView& view) {
@@ -307,7 +310,13 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
     const double step = std::min(p_.early_step, towards_robot.norm() - kClosestStop);
     stepped_ = true;
     if (step > 0.02) {
-      step_body(t, unit_or(towards_robot, Vec3::Zero()) * step, kLungeDuration);
+      // the step makes the reach comfortable; the hand's goal comes along only as far as the
+      // clearance every plan keeps in front of the robot torso (it would pass the robot's own
+      // coming hand, out of its camera's sight)
+      const Vec3 dir = unit_or(towards_robot, Vec3::Zero());
+      const double ahead = -horizontal(truth_.planned_otp - view.robot_torso).dot(dir);
+      const double hand_step = std::clamp(ahead - kOtpClearance, 0.0, step);
+      step_body(t, dir * step, kLungeDuration, dir * hand_step);
     }
   }
 
@@ -386,7 +395,8 @@ void SimHuman::step(Seconds t, double dt, const HumanView& view) {
         if (along > 0.08) {  // the robot's hand stopped this far short, towards the robot: step in
           stepped_ = true;
           const double step = std::min(0.4, along - 0.02);
-          step_body(t, unit_or(towards, Vec3::Zero()) * step, 0.8);
+          const Vec3 shift = unit_or(towards, Vec3::Zero()) * step;
+          step_body(t, shift, 0.8, shift);  // to the robot's hand, which waits
         }
       }
       if (giver_) {

@@ -150,10 +150,13 @@ TEST(SimHuman, AGiverBringsTheObjectIntoAHandThatStoppedShortOfIt) {
 // An in-motion giver (task 7) and the robot's hand coming towards them: the person steps towards
 // it during the reach (early_step), and the body carries the hand along over the step. The hand
 // never jumps to the stepped target (it did, by up to the whole step, when the target moved alone),
-// nor when it sets off anew from where the step brought it (the retract after giving up).
+// nor when it sets off anew from where the step brought it (the retract after giving up). Nor does
+// the step take the hand's goal nearer the robot torso than any plan's 0.5 m: it did, to 0.25 m,
+// past the robot's coming hand and out of its chest camera's sight.
 TEST(SimHuman, AnEarlyPersonsStepCarriesTheHandWithoutAJump) {
   const Scenario s = test::task(7);
   int stepped = 0;
+  double nearest_goal = 1e9, nearest_end = 1e9;  // of the steppers: from the robot torso, on the floor
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     SimHuman h(Params{}.sim.human, s, 0.2, Rng(seed));
     HumanView view;
@@ -182,6 +185,10 @@ TEST(SimHuman, AnEarlyPersonsStepCarriesTheHandWithoutAJump) {
         travel = std::max(travel, (h.body().root - root_at_reach).norm());
       }
       last = palm;
+      if (truth.reach_end >= 0 && std::abs(t - truth.reach_end) < dt / 2 && travel > 0.1) {
+        nearest_goal = std::min(nearest_goal, (truth.planned_otp - view.robot_torso).head<2>().norm());
+        nearest_end = std::min(nearest_end, (palm - view.robot_torso).head<2>().norm());
+      }
       if (truth.phase == HumanPhase::kDone) break;  // (nobody takes it: the person gives up, retracts)
     }
     ASSERT_EQ(h.truth().style, TransferStyle::kEarly) << seed;
@@ -190,6 +197,8 @@ TEST(SimHuman, AnEarlyPersonsStepCarriesTheHandWithoutAJump) {
     EXPECT_LT(fastest, 2.5) << "seed " << seed << ": the hand jumped (body travel " << travel << " m)";
   }
   EXPECT_GE(stepped, 25) << "most early givers step towards the coming hand";
+  EXPECT_GE(nearest_goal, 0.5 - 1e-6) << "the step took the hand's goal into the robot";
+  EXPECT_GE(nearest_end, 0.45) << "the hand came this close to the robot torso at the end of the reach";
 }
 
 TEST(SimHuman, PersonasReactLikeTheFirstStudy) {

@@ -147,8 +147,9 @@ class SimHuman {
   Vec3 carry_ = Vec3::Zero();
   /// The part of carry_ the body has not yet brought the hand at time t.
   Vec3 carry_ahead(Seconds t) const;
-  /// Step the body by `shift` over `duration`, carrying the hand and the planned OTP along.
-  void step_body(Seconds t, const Vec3& shift, double duration);
+  /// Step the body by `shift` over `duration`, carrying the hand and the planned OTP along by
+  /// `hand_shift` (the arm draws in by the rest).
+  void step_body(Seconds t, const Vec3& shift, double duration, const Vec3& hand_shift);
   Seconds reach_t0_ = 0;
   double reach_T_ = 1.24;
   Vec3 palm_ = Vec3::Zero();      // current palm target of the active hand
