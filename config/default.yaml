@@ -137,7 +137,7 @@ sim:
 perception:
   start_distance: 1.2  # hand tracking starts when the person comes this close [m] range 0.3..5 (live)
   start_standing_distance: 2  # or stands still within this distance [m] range 0.3..5 (live)
-  start_standing_speed: 0.4  # standing still: the person track slower than this, i.e. slowing to a stop [m/s] range 0..2 (live)
+  start_standing_speed: 0.5  # standing still: the person track slower than this, i.e. slowing to a stop [m/s] range 0..2 (live)
   tracker:
     backend: "organized"  # organised-cloud pipeline or PCL's generic one (one of: organized pcl)
     hand: "auto"  # hand picked at initialisation (one of: auto right left) (live)

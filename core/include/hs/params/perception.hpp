@@ -124,7 +124,7 @@ struct PerceptionParams {
   SelfFilterParams self_filter;
   double start_distance = 1.2;           // [m] tracking starts when the person comes this close (HANDOVER.md §2)
   double start_standing_distance = 2.0;  // [m] or stands still within this distance
-  double start_standing_speed = 0.4;     // [m/s] "still": the person track slower than this (slowing to a stop)
+  double start_standing_speed = 0.5;     // [m/s] "still": the person track slower than this (slowing to a stop)
 
   template <class S, class V>
   static void fields(S& s, V& v) {
