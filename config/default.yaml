@@ -169,6 +169,7 @@ perception:
     drift_threshold: 0.12  # keypoints this far from the track at their capture time count as drift [m] range 0.02..2 (live)
     drift_detections: 2  # drifting detections in a row that restart the track from the keypoints range 1..100 (live)
     rewind: 0.6  # depth frames kept to re-track from a keypoint [s] range 0.1..5
+    depth_recovery_after: 0.6  # while lost, the recovery searches the depth alone only once no hand keypoint was captured for this long: the keypoints re-initialise the track first (0: at once) [s] range 0..10 (live)
   self_filter:
     links: ["handmount_right", "right_index_proximal", "right_index_distal", "right_middle_proximal", "right_middle_distal", "right_ring_proximal", "right_ring_distal", "right_thumb_proximal", "right_thumb_distal", "right_forearm", "handmount_left", "left_index_proximal", "left_index_distal", "left_middle_proximal", "left_middle_distal", "left_ring_proximal", "left_ring_distal", "left_thumb_proximal", "left_thumb_distal", "left_forearm"]  # robot links whose collision shapes are cut out of the cloud
     margin: 0.015  # inflation of those shapes [m] range 0..0.2 (live)

@@ -484,7 +484,9 @@ TEST(Cli, EvalOtpHoldsTheOtpWhileATimingEndingTheReachIsContradictedByTheHand) {
     EXPECT_EQ(cells[scored], "1") << trial << ": the tracker no longer follows this reach";
     return cells[at];
   };
-  for (const char* trial : {"--tasks 10 --persona naive --seed 136", "--tasks 6 --persona semi --seed 581"}) {
+  // task 6 semi seed 581 was the second such reach until stop 38; with the tracker's recovery from
+  // the keypoints it stays inside the box without the hold too (none of seeds 500-, 2000-, 3000- flips)
+  for (const char* trial : {"--tasks 10 --persona naive --seed 136"}) {
     EXPECT_EQ(coarse("", trial), "1") << trial;
     EXPECT_EQ(coarse("--params " + dir + "/no_hold.yaml ", trial), "0")
         << trial << ": the reach no longer shows the timing ending it while the hand is on its way";

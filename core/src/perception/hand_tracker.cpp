@@ -69,18 +69,18 @@ void HandTracker::set_robot(const std::vector<Iso3>& link_poses, const std::opti
 void HandTracker::set_person(const Vec3& position) { person_ = position; }
 
 void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_pose) {
+  const auto seen = [](const SkeletonDetection::Point& q) { return q.confidence > 0 && q.position.z() > 0; };
   // the person's torso for the recovery midpoint
   const auto& torso = d[Keypoint::kTorso];
-  if (torso.confidence > 0 && torso.position.z() > 0) person_ = camera_pose * torso.position;
+  if (seen(torso)) person_ = camera_pose * torso.position;
   for (int k = 0; k < 2; ++k) {
     const bool right = k == 0;
     const auto& sh = d[right ? Keypoint::kRightShoulder : Keypoint::kLeftShoulder];
-    if (sh.confidence > 0 && sh.position.z() > 0) shoulder_[static_cast<std::size_t>(k)] = {d.stamp, camera_pose * sh.position};
+    if (seen(sh)) shoulder_[static_cast<std::size_t>(k)] = {d.stamp, camera_pose * sh.position};
     // the arm along its segments, whatever its bend (a rigid transform keeps lengths: camera frame)
     const auto& el = d[right ? Keypoint::kRightElbow : Keypoint::kLeftElbow];
     const auto& wr = d[right ? Keypoint::kRightWrist : Keypoint::kLeftWrist];
     const auto& hd = d[right ? Keypoint::kRightHand : Keypoint::kLeftHand];
-    const auto seen = [](const SkeletonDetection::Point& q) { return q.confidence > 0 && q.position.z() > 0; };
     if (seen(sh) && seen(el) && seen(wr) && seen(hd)) {
       auto& lengths = arm_lengths_[static_cast<std::size_t>(k)];
       lengths.push_back((el.position - sh.position).norm() + (wr.position - el.position).norm() +
@@ -93,6 +93,8 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
       }
     }
   }
+  if (seen(d[Keypoint::kRightHand]) || seen(d[Keypoint::kLeftHand]))
+    hand_keypoints_stamp_ = std::max(hand_keypoints_stamp_, d.stamp);
   const bool waiting = result_.state == TrackState::kInitializing;
   const bool lost = result_.state == TrackState::kLost || result_.state == TrackState::kRecovering;
   if (!waiting && !lost) {
@@ -161,7 +163,13 @@ void HandTracker::add_keypoints(const SkeletonDetection& d, const Iso3& camera_p
   misses_ = 0;
   anew_ = true;
   history_.clear();
-  // the depth frames since the keypoints' image are processed to catch up
+  // the depth frames since the keypoints' image are processed to catch up: those queued while
+  // waiting, or, for a lost track, those kept for re-tracking
+  if (lost) {
+    queue_.clear();
+    for (const auto& c : recent_)
+      if (c->stamp > d.stamp) queue_.push_back(c);
+  }
   while (!queue_.empty() && queue_.front()->stamp < d.stamp) queue_.pop_front();
   catching_up_ = !queue_.empty();
   catchup_budget_ = 0;
@@ -347,7 +355,10 @@ void HandTracker::process(const CloudPtr& cloud, Seconds now) {
       }
     }
   } else if (result_.state == TrackState::kLost || result_.state == TrackState::kRecovering) {
-    if (frames_lost_++ % p.recovery_every == 0) {
+    // while the keypoints see a hand they re-initialise the track (above); the search from depth
+    // alone, a guess that can settle on the person's chest or shoulder, waits for them to fall silent
+    const bool keypoints_flowing = hand_keypoints_stamp_ >= 0 && cloud->stamp - hand_keypoints_stamp_ < p.depth_recovery_after;
+    if (frames_lost_++ % p.recovery_every == 0 && !keypoints_flowing) {
       result_.state = TrackState::kRecovering;
       recover(*cloud, now);
     }

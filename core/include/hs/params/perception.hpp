@@ -65,6 +65,7 @@ struct HandTrackerParams {
   double drift_threshold = 0.12;   // [m] keypoints this far from where the track was at their capture: drift
   int drift_detections = 2;        // that many detections in a row restart the track from the keypoints
   double rewind = 0.6;             // [s] depth frames kept to re-track from a keypoint's capture time
+  double depth_recovery_after = 0.6;  // [s] while lost, search from depth alone only once no hand keypoint was captured for this long
 
   template <class S, class V>
   static void fields(S& s, V& v) {
@@ -116,6 +117,9 @@ struct HandTrackerParams {
     v(s.drift_detections, {.name = "drift_detections", .min = 1, .max = 100, .live = true,
                            .doc = "drifting detections in a row that restart the track from the keypoints"});
     v(s.rewind, {.name = "rewind", .unit = "s", .min = 0.1, .max = 5, .doc = "depth frames kept to re-track from a keypoint"});
+    v(s.depth_recovery_after, {.name = "depth_recovery_after", .unit = "s", .min = 0, .max = 10, .live = true,
+                               .doc = "while lost, the recovery searches the depth alone only once no hand keypoint was "
+                                      "captured for this long: the keypoints re-initialise the track first (0: at once)"});
   }
 };
 

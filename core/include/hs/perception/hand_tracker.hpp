@@ -6,8 +6,10 @@
 //   tracking        per frame: seed from position + velocity, crop radius r, normals, angle-based
 //                   boundary points, second crop, mean shift (eq 8.1), a minimum point count (else the
 //                   track keeps its place), self-filtered robot links and carried object
-//   recovery        every n-th frame while lost: boundary points in the handover box, the one nearest
-//                   the giver-receiver midpoint seeds the tracker if its region is hand-like
+//   recovery        while lost and the keypoints see a hand: from them, re-tracking the depth frames
+//                   since their image; once they have been silent for `depth_recovery_after`, every
+//                   n-th frame: boundary points in the handover box, the one nearest the
+//                   giver-receiver midpoint seeds the tracker if its region is hand-like
 //
 // The per-frame step exists twice behind one interface: on the organised cloud (pixel windows,
 // cheap) and with PCL's generic unorganised components (kd-tree, NormalEstimation,
@@ -134,6 +136,7 @@ class HandTracker {
   bool anew_ = false;                   // the next estimate begins anew (initialised from keypoints)
   static constexpr double kHistoryGap = 0.2;  // [s] longer between two estimates: the track held its place or was lost
   int drift_count_ = 0;
+  Seconds hand_keypoints_stamp_ = -1;  // capture time of the newest detection that saw a hand
 };
 
 }  // namespace hs
