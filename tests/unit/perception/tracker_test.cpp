@@ -245,6 +245,7 @@ TEST(HandTracker, KeypointsRestartATrackThatHoldsItsPlace) {
 // own) while a hand-like decoy stands nearer the giver-receiver midpoint, and the keypoints go on
 // seeing the hand. Returns the frames tracked on the decoy and the first frame back on the hand
 // after it reappears (-1: never).
+constexpr int kHandGone = 10, kHandBack = 40;  // frames
 std::pair<int, int> lost_at_rest_with_a_decoy(double depth_recovery_after) {
   Params p;
   p.perception.tracker.depth_recovery_after = depth_recovery_after;
@@ -254,13 +255,13 @@ std::pair<int, int> lost_at_rest_with_a_decoy(double depth_recovery_after) {
   rig.tracker.set_person(Vec3(1.75, 0.05, 1.2));
   rig.tracker.start(0.0);
   rig.tracker.add_keypoints(rig.keypoint_at(hand, 0.0), rig.robot.camera);
-  constexpr int kGone = 10, kBack = 40, kLatency = 3;
+  constexpr int kLatency = 3;
   int on_decoy = 0, back = -1;
   for (int k = 0; k < 70; ++k) {
     rig.t = k / 30.0;
     std::vector<RayPrimitive> prims;
     add_hand(prims, decoy, decoy_elbow, false);
-    if (k < kGone || k >= kBack) add_hand(prims, hand, hand_elbow);
+    if (k < kHandGone || k >= kHandBack) add_hand(prims, hand, hand_elbow);
     else prims.push_back(RayPrimitive::ellipsoid(make_pose(Vec3(1.75, 0.05, 1.15)), Vec3(0.12, 0.2, 0.3), SurfaceLabel::kHumanBody));
     rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
     // the detector sees the hand throughout, at a third of the frame rate, its answers 0.1 s late
@@ -268,7 +269,7 @@ std::pair<int, int> lost_at_rest_with_a_decoy(double depth_recovery_after) {
     const auto& r = rig.tracker.result();
     if (r.state != TrackState::kTracking) continue;
     if ((r.position - decoy).norm() < 0.1) ++on_decoy;
-    if (k >= kBack && back < 0 && (r.position - hand).norm() < 0.06) back = k;
+    if (k >= kHandBack && back < 0 && (r.position - hand).norm() < 0.06) back = k;
   }
   return {on_decoy, back};
 }
@@ -277,11 +278,9 @@ TEST(HandTracker, KeypointsNotTheDepthSearchRecoverAHandLostWhileTheyStillSeeIt)
   const auto [decoy_frames, back] = lost_at_rest_with_a_decoy(Params{}.perception.tracker.depth_recovery_after);
   EXPECT_EQ(decoy_frames, 0) << "the search from depth alone waits while the keypoints see the hand";
   ASSERT_GE(back, 0) << "the hand must be found again once it is seen";
-  EXPECT_LE(back - 40, 8);
+  EXPECT_LE(back - kHandBack, 8) << "a detection, 0.1 s late, and the catch-up";
   // the same with the depth search at once: the decoy is a real trap
-  const auto [decoy_frames_at_once, back_at_once] = lost_at_rest_with_a_decoy(0.0);
-  EXPECT_GT(decoy_frames_at_once, 0);
-  (void)back_at_once;
+  EXPECT_GT(lost_at_rest_with_a_decoy(0.0).first, 0);
 }
 
 TEST(HandTracker, TwoHandsAtTheSidesStartOnTheRightOneAndALeftHandHeldOutOnTheLeft) {
