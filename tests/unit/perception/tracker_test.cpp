@@ -34,6 +34,11 @@ struct RobotPose {
   }
 };
 
+// The person's torso behind the hands.
+void add_torso(std::vector<RayPrimitive>& prims) {
+  prims.push_back(RayPrimitive::ellipsoid(make_pose(Vec3(1.75, 0.05, 1.15)), Vec3(0.12, 0.2, 0.3), SurfaceLabel::kHumanBody));
+}
+
 // A hand (palm plate, four fingers, thumb) at `palm` with the forearm coming from `elbow`, plus a torso.
 void add_hand(std::vector<RayPrimitive>& prims, const Vec3& palm, const Vec3& elbow, bool torso = true) {
   const Vec3 x = (palm - elbow).normalized();
@@ -52,9 +57,7 @@ void add_hand(std::vector<RayPrimitive>& prims, const Vec3& palm, const Vec3& el
   prims.push_back(RayPrimitive::capsule(palm - side * 0.04, palm - side * 0.04 + (x - side).normalized() * 0.06, 0.01,
                                         SurfaceLabel::kHumanHandRight));
   prims.push_back(RayPrimitive::capsule(elbow, palm - x * 0.07, 0.035, SurfaceLabel::kHumanArm));
-  if (torso) {
-    prims.push_back(RayPrimitive::ellipsoid(make_pose(Vec3(1.75, 0.05, 1.15)), Vec3(0.12, 0.2, 0.3), SurfaceLabel::kHumanBody));
-  }
+  if (torso) add_torso(prims);
 }
 
 struct Rig {
@@ -262,7 +265,7 @@ std::pair<int, int> lost_at_rest_with_a_decoy(double depth_recovery_after) {
     std::vector<RayPrimitive> prims;
     add_hand(prims, decoy, decoy_elbow, false);
     if (k < kHandGone || k >= kHandBack) add_hand(prims, hand, hand_elbow);
-    else prims.push_back(RayPrimitive::ellipsoid(make_pose(Vec3(1.75, 0.05, 1.15)), Vec3(0.12, 0.2, 0.3), SurfaceLabel::kHumanBody));
+    else add_torso(prims);
     rig.tracker.add_cloud(rig.frame(prims), rig.t + 0.02);
     // the detector sees the hand throughout, at a third of the frame rate, its answers 0.1 s late
     if (k >= kLatency && k % 3 == 1) rig.tracker.add_keypoints(rig.keypoint_at(hand, (k - kLatency) / 30.0), rig.robot.camera);
